@@ -1,0 +1,30 @@
+"""lagfsi: meshless Lagrangian particle mechanics for solids, fluids and their interaction.
+
+The public API in one import::
+
+    import lagfsi as lf
+    b = lf.ModelBuilder(dim=3, dx=0.0234)
+    b.add_box("bar", (5, 11, 5), lf.STEEL)
+    ...
+    sim = lf.Simulation(b.build())
+    sim.solve_static()
+"""
+
+from .boundary import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
+from .errors import InputError, SimulationError
+from .geometry import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
+from .materials import STEEL, ElasticSolid
+from .model import Model, ModelBuilder, SolidOptions
+from .results import reaction, section_average, strain, stress, von_mises
+from .simulation import Simulation, StaticInfo
+from .state import State
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Annulus", "BodyForce", "Box", "Disk", "Displacement", "ElasticSolid", "InputError", "Model",
+    "ModelBuilder", "Pressure", "Region", "STEEL", "Simulation", "SimulationError", "SolidOptions",
+    "State", "StaticInfo", "Traction", "Velocity", "all_region", "box_region", "face_region",
+    "fixed", "reaction", "roller", "section_average", "slab_region", "strain", "stress",
+    "von_mises",
+]

@@ -1,0 +1,161 @@
+"""The one place that orders a step: forces, kicks, drift, boundary conditions; the time step.
+
+Explicit velocity Verlet (kick-drift-kick; e.g. Allen & Tildesley, *Computer Simulation of
+Liquids*, §3.2):
+    v <- v + dt/2 a;  u <- u + dt v;  impose kinematic conditions at t + dt;
+    a <- f(u)/m;      v <- v + dt/2 a;  impose velocities.
+Dynamic relaxation for quasi-static solves (Underwood 1983; adaptive damping of Kilic &
+Madenci 2010, Theor. Appl. Fract. Mech. 53:194):
+    v^{n+1/2} = ((2 - c dt) v^{n-1/2} + 2 dt a^n)/(2 + c dt),  u^{n+1} = u^n + dt v^{n+1/2},
+    c = 2 sqrt(u^T K_loc u / u^T u),  K_loc,i = -(a_i^n - a_i^{n-1})/(dt v_i^{n-1/2}),
+with real masses and the stable step, over the free components only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import boundary as bcs
+from .contact import ContactList, contact_forces
+from .errors import InputError
+from .model import Model
+from .solid import (
+    STRAIN_KINDS,
+    correspondence_forces,
+    displacement_gradient,
+    pair_bond_forces,
+    stress_times_kinv,
+)
+from .state import State
+
+Array = np.ndarray
+
+#: Default Courant number: dt = DEFAULT_SAFETY * dx / c_P.
+DEFAULT_SAFETY = 0.3
+#: Largest Courant number accepted. The critical value 2/omega_max measured for the solid
+#: options over 2-D and 3-D blocks is above 1.0 (tests/test_integrator.py).
+MAX_COURANT = 0.8
+
+
+def stable_time_step(model: Model, safety: float = DEFAULT_SAFETY, max_speed: float = 0.0) -> float:
+    """dt = safety * dx / (c_P + |v|max) [s], c_P = sqrt((lambda + 2G)/rho) of the fastest material.
+
+    validation.md §9: the P-wave, not sqrt(E/rho), is the fastest wave.
+    """
+    c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
+    return safety * model.dx / (c_p + max_speed)
+
+
+class ForceEvaluator:
+    """Evaluates every force on the particles, in a fixed order, into the state's work arrays."""
+
+    def __init__(self, model: Model) -> None:
+        self.model = model
+        self.strain = STRAIN_KINDS[model.options.strain]
+        self.contacts = ContactList(model.size, skin=0.5 * model.dx)
+        self.constant_ext = np.zeros((model.n, model.dim))
+        for load in model.loads:
+            np.add.at(self.constant_ext, load.idx, load.force)
+        self.constant_ext += model.mass[:, None] * model.body_accel
+
+    def __call__(self, state: State) -> None:
+        m = self.model
+        # 1. bonded (linked) particles: the solid's internal forces
+        if m.options.model == "correspondence":
+            displacement_gradient(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.Kinv, m.h, state.H)
+            stress_times_kinv(state.H, m.Kinv, m.lam, m.G, self.strain, state.P, state.A)
+            correspondence_forces(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, state.H,
+                                  state.A, m.E, m.h, m.options.hourglass, state.f_int)
+        else:
+            pair_bond_forces(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.pair_c, m.pair_beta,
+                             m.face_bond2, m.h, state.f_int)
+        # 2. unlinked particles: repulsion on overlap only
+        x = state.positions(m.X)
+        self.contacts.update(x)
+        state.f_contact[:] = 0.0
+        contact_forces(x, m.size, m.contact_stiffness, self.contacts.offsets, self.contacts.indices,
+                       m.bond_offsets, m.bond_indices, state.f_contact)
+        # 3. external loads and body force
+        state.f_ext[:] = self.constant_ext
+        state.a[:] = state.force / m.mass[:, None]
+
+
+def impose_kinematics(model: Model, state: State, t: float, static: bool = False) -> None:
+    """Set prescribed displacement/velocity components at time t (final values if static)."""
+    for c in model.constraints:
+        if c.kind == "displacement":
+            r = 1.0 if static else bcs.ramp(t, c.ramp_time)
+            rr = 0.0 if static else bcs.ramp_rate(t, c.ramp_time)
+            uu = state.u[c.idx]
+            vv = state.v[c.idx]
+            state.u[c.idx] = np.where(c.mask, r * c.target, uu)
+            state.v[c.idx] = np.where(c.mask, rr * c.target, vv)
+        else:
+            vv = state.v[c.idx]
+            state.v[c.idx] = np.where(c.mask, c.target, vv)
+
+
+def constrained_mask(model: Model) -> Array:
+    """(N, dim) bool: components prescribed by some kinematic condition."""
+    mask = np.zeros((model.n, model.dim), bool)
+    for c in model.constraints:
+        mask[c.idx] |= c.mask
+    return mask
+
+
+def verlet_step(model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array) -> None:
+    """One kick-drift-kick step of size dt [s]; ``free`` is (N, dim) float 1/0 of free components."""
+    state.v += 0.5 * dt * state.a * free
+    state.u += dt * state.v
+    state.t += dt
+    state.step += 1
+    impose_kinematics(model, state, state.t)
+    forces(state)
+    state.v += 0.5 * dt * state.a * free
+
+
+class Relaxation:
+    """Adaptive dynamic relaxation (see module docstring); one :meth:`step` per iteration."""
+
+    def __init__(self, model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array) -> None:
+        self.model, self.state, self.forces, self.dt, self.free = model, state, forces, dt, free
+        impose_kinematics(model, state, 0.0, static=True)
+        state.v[:] = 0.0
+        forces(state)
+        self.a_old = state.a * free
+        state.v[:] = 0.5 * dt * self.a_old  # v^{1/2}
+        self.c = 0.0
+
+    def step(self) -> None:
+        s, dt, free = self.state, self.dt, self.free
+        v_half = s.v.copy()
+        s.u += dt * s.v * free
+        s.step += 1
+        self.forces(s)
+        a = s.a * free
+        du = s.u * free
+        uu = float(np.sum(du * du))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k_loc = np.where(np.abs(v_half) > 0, -(a - self.a_old) / (dt * v_half), 0.0)
+        uku = float(np.sum(du * k_loc * du))
+        self.c = 2.0 * np.sqrt(uku / uu) if uu > 0 and uku > 0 else 0.0
+        self.c = min(self.c, 1.9 / dt)  # keep (2 - c dt) > 0
+        s.v[:] = ((2.0 - self.c * dt) * v_half + 2.0 * dt * a) / (2.0 + self.c * dt)
+        self.a_old = a
+
+
+def check_dt(model: Model, dt: float | None, safety: float) -> float:
+    """The step to use: the stable step ``safety * dx / c_P``, or ``dt`` [s] if given.
+
+    A ``dt`` above ``MAX_COURANT * dx / c_P`` is refused with an InputError.
+    """
+    if not (0 < safety <= MAX_COURANT):
+        raise InputError("safety", safety, f"a Courant number in (0, {MAX_COURANT}]")
+    if dt is None:
+        return stable_time_step(model, safety)
+    limit = stable_time_step(model, MAX_COURANT)
+    if not (isinstance(dt, (int, float)) and dt > 0 and np.isfinite(dt)):
+        raise InputError("dt", dt, "a time step > 0 s")
+    if dt > limit:
+        raise InputError("dt", dt, f"a time step <= the stable step {limit:.4g} s ({MAX_COURANT} dx / c_P)")
+    return float(dt)

@@ -1,0 +1,139 @@
+"""Neighbour search: a cell-linked list giving CSR neighbour arrays, O(N); a brute-force oracle.
+
+The CSR pair ``(offsets, indices)`` lists, for particle i, its neighbours
+``indices[offsets[i]:offsets[i+1]]`` (int32, sorted ascending, i itself excluded): every j with
+``|x_j - x_i| < radius``. Both passes are gather loops (each particle fills only its own row),
+so the result is the same whatever the thread count. Reference: Hockney & Eastwood,
+*Computer Simulation Using Particles* (1988), §8-4 (chaining mesh).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .errors import InputError, SimulationError
+
+Array = np.ndarray
+
+#: Refuse a cell grid larger than this many cells per particle (a particle has flown away).
+MAX_CELLS_PER_PARTICLE = 64
+
+
+def _cell_grid(x: Array, cell: float) -> tuple[Array, Array]:
+    """Integer cell coordinates (N, 3) and grid shape (3,) for points ``x`` (N, dim)."""
+    if not np.all(np.isfinite(x)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(x), axis=1))[0])
+        raise SimulationError(f"neighbour search: particle {bad} has a non-finite position {x[bad]}")
+    lo = x.min(axis=0)
+    span = x.max(axis=0) - lo
+    shape = np.ones(3, np.int64)
+    shape[: x.shape[1]] = np.floor(span / cell).astype(np.int64) + 1
+    if np.prod(shape.astype(float)) > MAX_CELLS_PER_PARTICLE * x.shape[0] + 4096:
+        raise SimulationError(
+            f"neighbour search: particles span {span} m, {shape.tolist()} cells of {cell} m for "
+            f"{x.shape[0]} particles; a particle has most likely left the domain"
+        )
+    coords = np.zeros((x.shape[0], 3), np.int64)
+    coords[:, : x.shape[1]] = np.minimum(np.floor((x - lo) / cell).astype(np.int64), shape[: x.shape[1]] - 1)
+    return coords, shape
+
+
+@nb.njit(cache=True)
+def _bin(coords: Array, shape: Array) -> tuple[Array, Array]:
+    """Counting sort of particles by linear cell id: (order (N,), cell_start (ncell+1,))."""
+    n = coords.shape[0]
+    ncell = shape[0] * shape[1] * shape[2]
+    cell_id = (coords[:, 0] * shape[1] + coords[:, 1]) * shape[2] + coords[:, 2]
+    start = np.zeros(ncell + 1, np.int64)
+    for i in range(n):
+        start[cell_id[i] + 1] += 1
+    for c in range(ncell):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, np.int64)
+    for i in range(n):  # serial and in index order: the sort is stable
+        c = cell_id[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return order, start
+
+
+@nb.njit(cache=True)
+def _visit(i, x, coords, shape, order, start, r2max, out, count_only, pos):
+    """Scan the 3^dim cells around particle i; count neighbours or write them from ``pos``."""
+    dim = x.shape[1]
+    n_found = 0
+    cx, cy, cz = coords[i, 0], coords[i, 1], coords[i, 2]
+    for ax in range(max(cx - 1, 0), min(cx + 2, shape[0])):
+        for ay in range(max(cy - 1, 0), min(cy + 2, shape[1])):
+            for az in range(max(cz - 1, 0), min(cz + 2, shape[2])):
+                c = (ax * shape[1] + ay) * shape[2] + az
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    if j == i:
+                        continue
+                    r2 = 0.0
+                    for d in range(dim):
+                        dd = x[j, d] - x[i, d]
+                        r2 += dd * dd
+                    if r2 < r2max:
+                        if not count_only:
+                            out[pos + n_found] = j
+                        n_found += 1
+    return n_found
+
+
+@nb.njit(parallel=True, cache=True)
+def _csr(x, coords, shape, order, start, radius):
+    n = x.shape[0]
+    r2max = radius * radius
+    counts = np.zeros(n, np.int64)
+    dummy = np.empty(0, np.int32)
+    for i in nb.prange(n):
+        counts[i] = _visit(i, x, coords, shape, order, start, r2max, dummy, True, 0)
+    offsets = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        offsets[i + 1] = offsets[i] + counts[i]
+    indices = np.empty(offsets[n], np.int32)
+    for i in nb.prange(n):
+        lo = offsets[i]
+        _visit(i, x, coords, shape, order, start, r2max, indices, False, lo)
+        # insertion sort of the (short) row: sorted rows make the output order-independent
+        for a in range(lo + 1, offsets[i + 1]):
+            v = indices[a]
+            b = a - 1
+            while b >= lo and indices[b] > v:
+                indices[b + 1] = indices[b]
+                b -= 1
+            indices[b + 1] = v
+    return offsets, indices
+
+
+def neighbor_csr(x: Array, radius: float) -> tuple[Array, Array]:
+    """All pairs closer than ``radius`` [m], as CSR ``(offsets (N+1,) int64, indices (M,) int32)``.
+
+    ``x``: positions [m], shape (N, dim), dim 2 or 3. Cost O(N) for bounded density.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] not in (2, 3):
+        raise InputError("positions", x.shape, "an array of shape (N, 2) or (N, 3)")
+    if not (radius > 0.0 and np.isfinite(radius)):
+        raise InputError("radius", radius, "a finite number > 0")
+    if x.shape[0] == 0:
+        return np.zeros(1, np.int64), np.zeros(0, np.int32)
+    coords, shape = _cell_grid(x, radius)
+    order, start = _bin(coords, shape)
+    return _csr(x, coords, shape, order, start, float(radius))
+
+
+def brute_force_csr(x: Array, radius: float) -> tuple[Array, Array]:
+    """The O(N^2) oracle for :func:`neighbor_csr` (tests only)."""
+    x = np.asarray(x, float)
+    d2 = np.sum((x[:, None, :] - x[None, :, :]) ** 2, axis=-1)
+    np.fill_diagonal(d2, np.inf)
+    rows = [np.flatnonzero(row < radius * radius).astype(np.int32) for row in d2]
+    offsets = np.zeros(len(rows) + 1, np.int64)
+    offsets[1:] = np.cumsum([r.size for r in rows])
+    indices = np.concatenate(rows) if rows else np.zeros(0, np.int32)
+    return offsets, indices.astype(np.int32)
