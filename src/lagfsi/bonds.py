@@ -50,7 +50,9 @@ def _shape_tensors(X, volume, offsets, indices, h):
     return K
 
 
-def shape_tensor_inverse(X: Array, volume: Array, offsets: Array, indices: Array, h: float) -> Array:
+def shape_tensor_inverse(
+    X: Array, volume: Array, offsets: Array, indices: Array, h: float
+) -> Array:
     """Inverse of the reference shape tensor K_i = sum_j V_j w_ij X_ij (x) X_ij, (N, dim, dim) [1/m^2].
 
     This is the kernel correction that makes the deformation gradient exact for any affine
@@ -67,7 +69,8 @@ def shape_tensor_inverse(X: Array, volume: Array, offsets: Array, indices: Array
     if bad.size:
         i = int(bad[0])
         raise InputError(
-            f"particle {i} at {X[i].tolist()}", f"{int(offsets[i + 1] - offsets[i])} bonds",
+            f"particle {i} at {X[i].tolist()}",
+            f"{int(offsets[i + 1] - offsets[i])} bonds",
             "a bond family that spans every direction: make each body at least 2 particles "
             "thick in every direction, or raise the horizon",
         )

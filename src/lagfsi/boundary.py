@@ -58,12 +58,17 @@ class Traction:
 
 @dataclass(frozen=True)
 class Pressure:
-    """Pressure p [Pa] on a region's surface particles, along the inward normal. The outward
-    normal of particle i is the normalised -sum_j V_j w_ij X_ij over its bond family."""
+    """Pressure p [Pa] on a region's surface particles, along the inward normal.
+
+    ``normal``: the outward unit normal of a flat face, if given; else each particle's own
+    estimate, the normalised -sum_j V_j w_ij X_ij over its bond family (right on smooth curved
+    surfaces, tilted at edges and corners).
+    """
 
     region: Region
     pressure: float
     total_area: float | None = None
+    normal: Sequence[float] | None = None
 
 
 @dataclass(frozen=True)
@@ -79,7 +84,9 @@ def fixed(region: Region, dim: int) -> Displacement:
     return Displacement(region, (0.0,) * dim)
 
 
-def roller(region: Region, axis: int, dim: int, value: float = 0.0, ramp_time: float = 0.0) -> Displacement:
+def roller(
+    region: Region, axis: int, dim: int, value: float = 0.0, ramp_time: float = 0.0
+) -> Displacement:
     """Displacement ``value`` [m] along ``axis`` prescribed; the other components free."""
     comps: list[float | None] = [None] * dim
     comps[axis] = value
@@ -126,7 +133,9 @@ def _components(field: str, value: Sequence[float | None], dim: int) -> tuple[Ar
     if isinstance(value, (str, bytes)) or len(value) != dim:
         raise InputError(field, value, f"{dim} components, each a number or None (free)")
     mask = np.array([v is not None for v in value])
-    vals = np.array([check_finite(f"{field}[{k}]", v) if v is not None else 0.0 for k, v in enumerate(value)])
+    vals = np.array(
+        [check_finite(f"{field}[{k}]", v) if v is not None else 0.0 for k, v in enumerate(value)]
+    )
     if not mask.any():
         raise InputError(field, value, "at least one prescribed (not None) component")
     return mask, vals
@@ -138,22 +147,35 @@ def resolve_kinematic(bc: Displacement | Velocity, X: Array, idx: Array) -> Cons
     name = bc.region.name
     if isinstance(bc, Velocity):
         mask, vals = _components(f"velocity[{name}].value", bc.value, dim)
-        return Constraint(name, "velocity", idx, np.tile(mask, (idx.size, 1)), np.tile(vals, (idx.size, 1)))
+        return Constraint(
+            name, "velocity", idx, np.tile(mask, (idx.size, 1)), np.tile(vals, (idx.size, 1))
+        )
     ramp_time = check_finite(f"displacement[{name}].ramp_time", bc.ramp_time)
     if ramp_time < 0:
         raise InputError(f"displacement[{name}].ramp_time", bc.ramp_time, "a time >= 0 s")
     if callable(bc.value):
         comps = range(dim) if bc.components is None else list(bc.components)
         if any(c not in range(dim) for c in comps):
-            raise InputError(f"displacement[{name}].components", bc.components, f"indices in 0..{dim - 1}")
+            raise InputError(
+                f"displacement[{name}].components", bc.components, f"indices in 0..{dim - 1}"
+            )
         target = np.asarray(bc.value(X[idx]), float).reshape(idx.size, dim)
         if not np.all(np.isfinite(target)):
-            raise InputError(f"displacement[{name}].value", "non-finite values", "finite displacements in m")
+            raise InputError(
+                f"displacement[{name}].value", "non-finite values", "finite displacements in m"
+            )
         mask = np.zeros((idx.size, dim), bool)
         mask[:, list(comps)] = True
         return Constraint(name, "displacement", idx, mask, np.where(mask, target, 0.0), ramp_time)
     mask, vals = _components(f"displacement[{name}].value", bc.value, dim)
-    return Constraint(name, "displacement", idx, np.tile(mask, (idx.size, 1)), np.tile(vals, (idx.size, 1)), ramp_time)
+    return Constraint(
+        name,
+        "displacement",
+        idx,
+        np.tile(mask, (idx.size, 1)),
+        np.tile(vals, (idx.size, 1)),
+        ramp_time,
+    )
 
 
 def resolve_load(bc: Traction | Pressure, idx: Array, particle_area: float, normals: Array) -> Load:
@@ -164,11 +186,24 @@ def resolve_load(bc: Traction | Pressure, idx: Array, particle_area: float, norm
     if bc.total_area is not None:
         area = float(bc.total_area) / idx.size
         if not area > 0:
-            raise InputError(f"traction[{name}].total_area", bc.total_area, "an area > 0 (m^2; m in 2-D)")
+            raise InputError(
+                f"traction[{name}].total_area", bc.total_area, "an area > 0 (m^2; m in 2-D)"
+            )
     if isinstance(bc, Pressure):
         p = check_finite(f"pressure[{name}].pressure", bc.pressure)
-        return Load(name, idx, -p * area * normals[idx])
+        if bc.normal is None:
+            n = normals[idx]
+        else:
+            n0 = np.asarray(bc.normal, float)
+            if n0.shape != (dim,) or not np.all(np.isfinite(n0)) or np.linalg.norm(n0) == 0:
+                raise InputError(
+                    f"pressure[{name}].normal", bc.normal, f"{dim} finite numbers, not all 0"
+                )
+            n = np.tile(n0 / np.linalg.norm(n0), (idx.size, 1))
+        return Load(name, idx, -p * area * n)
     t = np.asarray(bc.traction, float)
     if t.shape != (dim,) or not np.all(np.isfinite(t)):
-        raise InputError(f"traction[{name}].traction", bc.traction, f"{dim} finite components in Pa")
+        raise InputError(
+            f"traction[{name}].traction", bc.traction, f"{dim} finite components in Pa"
+        )
     return Load(name, idx, np.tile(t * area, (idx.size, 1)))

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 
 class InputError(ValueError):
     """Bad input: names the field, the value given and what is allowed.
@@ -24,15 +26,16 @@ class SimulationError(RuntimeError):
     """A run that went wrong (instability, non-convergence); the last good state is kept."""
 
 
+def as_number(field: str, value: Any, allowed: str) -> float:
+    """``value`` as a float if it is a real number (not a bool or a string), else InputError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(field, value, allowed)
+    return float(value)
+
+
 def check_positive(field: str, value: Any) -> float:
     """Return ``value`` as a float if it is a finite number > 0, else raise InputError."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            value_f = float(value)  # numpy scalars
-        except (TypeError, ValueError):
-            raise InputError(field, value, "a finite number > 0") from None
-    else:
-        value_f = float(value)
+    value_f = as_number(field, value, "a finite number > 0")
     if not math.isfinite(value_f) or value_f <= 0.0:
         raise InputError(field, value, "a finite number > 0")
     return value_f
@@ -40,10 +43,7 @@ def check_positive(field: str, value: Any) -> float:
 
 def check_finite(field: str, value: Any) -> float:
     """Return ``value`` as a float if it is a finite number, else raise InputError."""
-    try:
-        value_f = float(value)
-    except (TypeError, ValueError):
-        raise InputError(field, value, "a finite number") from None
-    if isinstance(value, bool) or not math.isfinite(value_f):
+    value_f = as_number(field, value, "a finite number")
+    if not math.isfinite(value_f):
         raise InputError(field, value, "a finite number")
     return value_f

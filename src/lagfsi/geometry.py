@@ -98,7 +98,9 @@ def fill(shape: Box | Disk | Annulus, dx: float) -> Array:
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, lo.size)
     points = grid[shape.contains(grid)]
     if points.shape[0] == 0:
-        raise InputError("body.shape", shape, f"a shape that holds at least one particle of dx={dx}")
+        raise InputError(
+            "body.shape", shape, f"a shape that holds at least one particle of dx={dx}"
+        )
     return np.ascontiguousarray(points)
 
 
@@ -123,16 +125,22 @@ class Region:
         candidates = np.arange(X.shape[0])
         if self.body is not None:
             if self.body not in body_names:
-                raise InputError(f"region[{self.name}].body", self.body, f"one of {list(body_names)}")
+                raise InputError(
+                    f"region[{self.name}].body", self.body, f"one of {list(body_names)}"
+                )
             candidates = np.flatnonzero(body_of == list(body_names).index(self.body))
         # The predicate sees only the candidates, so "the outermost layer" means the body's own.
         idx = candidates[np.asarray(self.predicate(X[candidates]), bool)]
         if idx.size == 0:
-            raise InputError(f"region[{self.name}]", self.name, "a region that selects at least one particle")
+            raise InputError(
+                f"region[{self.name}]", self.name, "a region that selects at least one particle"
+            )
         return idx
 
 
-def box_region(name: str, lower: Sequence[float], upper: Sequence[float], body: str | None = None) -> Region:
+def box_region(
+    name: str, lower: Sequence[float], upper: Sequence[float], body: str | None = None
+) -> Region:
     """Particles whose reference position lies in the closed box [lower, upper] [m]."""
     lo, hi = np.asarray(lower, float), np.asarray(upper, float)
     return Region(name, lambda X: np.all((X >= lo) & (X <= hi), axis=1), body)
@@ -143,8 +151,14 @@ def slab_region(name: str, axis: int, lo: float, hi: float, body: str | None = N
     return Region(name, lambda X: (X[:, axis] >= lo) & (X[:, axis] <= hi), body)
 
 
-def face_region(name: str, axis: int, side: str, depth: int = 1, dx: float | None = None,
-                body: str | None = None) -> Region:
+def face_region(
+    name: str,
+    axis: int,
+    side: str,
+    depth: int = 1,
+    dx: float | None = None,
+    body: str | None = None,
+) -> Region:
     """The outermost ``depth`` particle layers on the ``side`` ("min"/"max") of ``axis``.
 
     Needs the lattice spacing ``dx`` [m] to know what one layer is.

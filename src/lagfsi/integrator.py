@@ -62,19 +62,50 @@ class ForceEvaluator:
         m = self.model
         # 1. bonded (linked) particles: the solid's internal forces
         if m.options.model == "correspondence":
-            displacement_gradient(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.Kinv, m.h, state.H)
+            displacement_gradient(
+                m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.Kinv, m.h, state.H
+            )
             stress_times_kinv(state.H, m.Kinv, m.lam, m.G, self.strain, state.P, state.A)
-            correspondence_forces(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, state.H,
-                                  state.A, m.E, m.h, m.options.hourglass, state.f_int)
+            correspondence_forces(
+                m.X,
+                state.u,
+                m.volume,
+                m.bond_offsets,
+                m.bond_indices,
+                state.H,
+                state.A,
+                m.E,
+                m.h,
+                m.options.hourglass,
+                state.f_int,
+            )
         else:
-            pair_bond_forces(m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.pair_c, m.pair_beta,
-                             m.face_bond2, m.h, state.f_int)
+            pair_bond_forces(
+                m.X,
+                state.u,
+                m.volume,
+                m.bond_offsets,
+                m.bond_indices,
+                m.pair_c,
+                m.pair_beta,
+                m.face_bond2,
+                m.h,
+                state.f_int,
+            )
         # 2. unlinked particles: repulsion on overlap only
         x = state.positions(m.X)
         self.contacts.update(x)
         state.f_contact[:] = 0.0
-        contact_forces(x, m.size, m.contact_stiffness, self.contacts.offsets, self.contacts.indices,
-                       m.bond_offsets, m.bond_indices, state.f_contact)
+        contact_forces(
+            x,
+            m.size,
+            m.contact_stiffness,
+            self.contacts.offsets,
+            self.contacts.indices,
+            m.bond_offsets,
+            m.bond_indices,
+            state.f_contact,
+        )
         # 3. external loads and body force
         state.f_ext[:] = self.constant_ext
         state.a[:] = state.force / m.mass[:, None]
@@ -117,7 +148,9 @@ def verlet_step(model: Model, state: State, forces: ForceEvaluator, dt: float, f
 class Relaxation:
     """Adaptive dynamic relaxation (see module docstring); one :meth:`step` per iteration."""
 
-    def __init__(self, model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array) -> None:
+    def __init__(
+        self, model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array
+    ) -> None:
         self.model, self.state, self.forces, self.dt, self.free = model, state, forces, dt, free
         impose_kinematics(model, state, 0.0, static=True)
         state.v[:] = 0.0
@@ -157,5 +190,7 @@ def check_dt(model: Model, dt: float | None, safety: float) -> float:
     if not (isinstance(dt, (int, float)) and dt > 0 and np.isfinite(dt)):
         raise InputError("dt", dt, "a time step > 0 s")
     if dt > limit:
-        raise InputError("dt", dt, f"a time step <= the stable step {limit:.4g} s ({MAX_COURANT} dx / c_P)")
+        raise InputError(
+            "dt", dt, f"a time step <= the stable step {limit:.4g} s ({MAX_COURANT} dx / c_P)"
+        )
     return float(dt)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import InputError, check_positive
+from .errors import InputError, as_number, check_positive
 
 
 @dataclass(frozen=True)
@@ -30,11 +30,8 @@ class ElasticSolid:
     def __post_init__(self) -> None:
         object.__setattr__(self, "E", check_positive(f"material[{self.name}].E", self.E))
         object.__setattr__(self, "rho", check_positive(f"material[{self.name}].rho", self.rho))
-        try:
-            nu = float(self.nu)
-        except (TypeError, ValueError):
-            raise InputError(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)") from None
-        if isinstance(self.nu, bool) or not math.isfinite(nu) or not -1.0 < nu < 0.5:
+        nu = as_number(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
+        if not math.isfinite(nu) or not -1.0 < nu < 0.5:
             raise InputError(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
         object.__setattr__(self, "nu", nu)
 

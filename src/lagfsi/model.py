@@ -12,6 +12,7 @@ thickness.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -120,7 +121,12 @@ class Model:
     @property
     def contact_stiffness(self) -> Array:
         """Per-particle contact penalty k_i [N/m] (see :mod:`lagfsi.contact`)."""
-        return self.options.contact_stiffness * self.p_modulus * self.size ** (self.dim - 2) * self.thickness
+        return (
+            self.options.contact_stiffness
+            * self.p_modulus
+            * self.size ** (self.dim - 2)
+            * self.thickness
+        )
 
     def region(self, name: str) -> Array:
         """Particle indices of a named region used by a boundary condition or added by name."""
@@ -163,8 +169,13 @@ class ModelBuilder:
         points = fill(shape, self.dx)
         return self.add_points(name, points, material)
 
-    def add_box(self, name: str, counts: Sequence[int], material: ElasticSolid,
-                origin: Sequence[float] | None = None) -> ModelBuilder:
+    def add_box(
+        self,
+        name: str,
+        counts: Sequence[int],
+        material: ElasticSolid,
+        origin: Sequence[float] | None = None,
+    ) -> ModelBuilder:
         """A box of ``counts`` particles per direction with its lower corner at ``origin`` [m]."""
         if len(counts) != self.dim:
             raise InputError(f"body[{name}].counts", counts, f"{self.dim} integers")
@@ -178,7 +189,9 @@ class ModelBuilder:
             raise InputError("body.name", name, "a name not used by another body")
         pts = np.asarray(points, float)
         if pts.ndim != 2 or pts.shape[1] != self.dim:
-            raise InputError(f"body[{name}].points", pts.shape, f"an array of shape (n, {self.dim})")
+            raise InputError(
+                f"body[{name}].points", pts.shape, f"an array of shape (n, {self.dim})"
+            )
         if pts.shape[0] == 0:
             raise InputError(f"body[{name}]", "no particles", "a body with at least one particle")
         if not np.all(np.isfinite(pts)):
@@ -201,7 +214,9 @@ class ModelBuilder:
         if not self.bodies:
             raise InputError("bodies", [], "at least one body")
         X = np.ascontiguousarray(np.concatenate([b.points for b in self.bodies]))
-        body_of = np.concatenate([np.full(b.points.shape[0], k, np.int32) for k, b in enumerate(self.bodies)])
+        body_of = np.concatenate(
+            [np.full(b.points.shape[0], k, np.int32) for k, b in enumerate(self.bodies)]
+        )
         self._check_overlap(X, body_of)
         names = [b.name for b in self.bodies]
         mats = [b.material for b in self.bodies]
@@ -216,7 +231,11 @@ class ModelBuilder:
         offsets, indices = build_bonds(X, body_of, horizon)
         lonely = np.flatnonzero(np.diff(offsets) == 0)
         if lonely.size:
-            raise InputError(f"particle {int(lonely[0])}", X[lonely[0]].tolist(), "a particle linked to at least one other")
+            raise InputError(
+                f"particle {int(lonely[0])}",
+                X[lonely[0]].tolist(),
+                "a particle linked to at least one other",
+            )
         # the kernel correction is needed by the correspondence forces and, for strain output,
         # by the pair-bond model too
         Kinv = shape_tensor_inverse(X, vol, offsets, indices, h)
@@ -224,16 +243,48 @@ class ModelBuilder:
         pair_beta = 1.0
         nu_pinned = None
         if opts.model == "pair_bond":
-            cs = [pair_bond_constant(self.dim, self.plane, m.E, h, vol[0], self.dx, horizon) for m in mats]
+            for mat in mats:
+                pinned = 1 / 3 if self.plane == "stress" else 1 / 4
+                if abs(mat.nu - pinned) > 1e-3:
+                    warnings.warn(
+                        f"solid.model = 'pair_bond' pins Poisson's ratio to {pinned:.4g} (central "
+                        f"forces obey the Cauchy relation lambda = G); material {mat.name!r} asks "
+                        f"for nu = {mat.nu:g}, which this model cannot give. Use 'correspondence'.",
+                        stacklevel=2,
+                    )
+            cs = [
+                pair_bond_constant(self.dim, self.plane, m.E, h, vol[0], self.dx, horizon)
+                for m in mats
+            ]
             pair_c = np.array([c for c, _, _ in cs])[body_of]
             pair_beta = cs[0][1]
             nu_pinned = cs[0][2]
         model = Model(
-            dim=self.dim, plane=self.plane, thickness=self.thickness, dx=self.dx, options=opts,
-            body_names=names, materials=mats, X=X, body_of=body_of, volume=vol, mass=rho * vol,
-            size=np.full(n, self.dx), lam=lam, G=G, E=E, p_modulus=lam + 2 * G, horizon=horizon,
-            h=h, bond_offsets=offsets, bond_indices=indices, Kinv=Kinv, pair_c=pair_c, pair_beta=pair_beta,
-            nu_pinned=nu_pinned, normals=_normals(X, vol, offsets, indices, h),
+            dim=self.dim,
+            plane=self.plane,
+            thickness=self.thickness,
+            dx=self.dx,
+            options=opts,
+            body_names=names,
+            materials=mats,
+            X=X,
+            body_of=body_of,
+            volume=vol,
+            mass=rho * vol,
+            size=np.full(n, self.dx),
+            lam=lam,
+            G=G,
+            E=E,
+            p_modulus=lam + 2 * G,
+            horizon=horizon,
+            h=h,
+            bond_offsets=offsets,
+            bond_indices=indices,
+            Kinv=Kinv,
+            pair_c=pair_c,
+            pair_beta=pair_beta,
+            nu_pinned=nu_pinned,
+            normals=_normals(X, vol, offsets, indices, h),
             body_accel=np.zeros((n, self.dim)),
         )
         self._resolve_conditions(model)
@@ -246,7 +297,8 @@ class ModelBuilder:
         if clash.size:
             i, j = int(row[clash[0]]), int(indices[clash[0]])
             raise InputError(
-                "bodies", f"{self.bodies[body_of[i]].name!r} and {self.bodies[body_of[j]].name!r}",
+                "bodies",
+                f"{self.bodies[body_of[i]].name!r} and {self.bodies[body_of[j]].name!r}",
                 f"bodies that do not overlap (particles {i} and {j} are closer than dx/2)",
             )
 
@@ -260,12 +312,24 @@ class ModelBuilder:
             if isinstance(c, bcs.BodyForce):
                 g = np.asarray(c.acceleration, float)
                 if g.shape != (self.dim,) or not np.all(np.isfinite(g)):
-                    raise InputError("body_force.acceleration", c.acceleration, f"{self.dim} finite numbers (m/s^2)")
-                sel = np.ones(model.n, bool) if c.body is None else model.body_of == _body_index(names, c.body)
+                    raise InputError(
+                        "body_force.acceleration",
+                        c.acceleration,
+                        f"{self.dim} finite numbers (m/s^2)",
+                    )
+                sel = (
+                    np.ones(model.n, bool)
+                    if c.body is None
+                    else model.body_of == _body_index(names, c.body)
+                )
                 model.body_accel[sel] += g
                 continue
             if not isinstance(c, (bcs.Displacement, bcs.Velocity, bcs.Traction, bcs.Pressure)):
-                raise InputError("condition", type(c).__name__, "Displacement, Velocity, Traction, Pressure or BodyForce")
+                raise InputError(
+                    "condition",
+                    type(c).__name__,
+                    "Displacement, Velocity, Traction, Pressure or BodyForce",
+                )
             idx = c.region.select(model.X, model.body_of, names)
             model.regions[c.region.name] = idx
             if isinstance(c, (bcs.Displacement, bcs.Velocity)):
@@ -273,8 +337,11 @@ class ModelBuilder:
                 clash = taken[idx] & con.mask
                 if clash.any():
                     i = int(idx[np.flatnonzero(clash.any(axis=1))[0]])
-                    raise InputError(f"condition on region {c.region.name!r}", f"particle {i}",
-                                     "at most one condition per displacement component")
+                    raise InputError(
+                        f"condition on region {c.region.name!r}",
+                        f"particle {i}",
+                        "at most one condition per displacement component",
+                    )
                 taken[idx] |= con.mask
                 model.constraints.append(con)
             else:

@@ -24,18 +24,24 @@ def _cell_grid(x: Array, cell: float) -> tuple[Array, Array]:
     """Integer cell coordinates (N, 3) and grid shape (3,) for points ``x`` (N, dim)."""
     if not np.all(np.isfinite(x)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(x), axis=1))[0])
-        raise SimulationError(f"neighbour search: particle {bad} has a non-finite position {x[bad]}")
+        raise SimulationError(
+            f"neighbour search: particle {bad} has a non-finite position {x[bad]}"
+        )
     lo = x.min(axis=0)
     span = x.max(axis=0) - lo
     shape = np.ones(3, np.int64)
     shape[: x.shape[1]] = np.floor(span / cell).astype(np.int64) + 1
     if np.prod(shape.astype(float)) > MAX_CELLS_PER_PARTICLE * x.shape[0] + 4096:
+        far = int(np.argmax(np.sum((x - np.median(x, axis=0)) ** 2, axis=1)))
         raise SimulationError(
-            f"neighbour search: particles span {span} m, {shape.tolist()} cells of {cell} m for "
-            f"{x.shape[0]} particles; a particle has most likely left the domain"
+            f"neighbour search: particles span {span} m ({shape.tolist()} cells of {cell} m for "
+            f"{x.shape[0]} particles); particle {far} at {x[far].tolist()} has most likely left "
+            "the domain"
         )
     coords = np.zeros((x.shape[0], 3), np.int64)
-    coords[:, : x.shape[1]] = np.minimum(np.floor((x - lo) / cell).astype(np.int64), shape[: x.shape[1]] - 1)
+    coords[:, : x.shape[1]] = np.minimum(
+        np.floor((x - lo) / cell).astype(np.int64), shape[: x.shape[1]] - 1
+    )
     return coords, shape
 
 

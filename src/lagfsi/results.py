@@ -20,8 +20,16 @@ Array = np.ndarray
 def displacement_gradients(model: Model, state: State) -> Array:
     """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh)."""
     H = np.zeros((model.n, model.dim, model.dim))
-    displacement_gradient(model.X, state.u, model.volume, model.bond_offsets, model.bond_indices,
-                          model.Kinv, model.h, H)
+    displacement_gradient(
+        model.X,
+        state.u,
+        model.volume,
+        model.bond_offsets,
+        model.bond_indices,
+        model.Kinv,
+        model.h,
+        H,
+    )
     return H
 
 
@@ -42,8 +50,18 @@ def stress(model: Model, state: State) -> Array:
     H = displacement_gradients(model, state)
     if model.options.model == "pair_bond":
         s2 = np.zeros((n, d, d))
-        pair_bond_virial_stress(model.X, state.u, model.volume, model.bond_offsets, model.bond_indices,
-                                model.pair_c, model.pair_beta, model.face_bond2, model.h, s2)
+        pair_bond_virial_stress(
+            model.X,
+            state.u,
+            model.volume,
+            model.bond_offsets,
+            model.bond_indices,
+            model.pair_c,
+            model.pair_beta,
+            model.face_bond2,
+            model.h,
+            s2,
+        )
         sig[:, :d, :d] = s2
         if model.plane == "strain":
             sig[:, 2, 2] = model.nu_pinned * (s2[:, 0, 0] + s2[:, 1, 1])
@@ -84,8 +102,9 @@ def reaction(model: Model, state: State, region: str) -> Array:
     return -np.sum(state.force[idx] * mask, axis=0)
 
 
-def section_average(model: Model, sigma: Array, axis: int, coordinate: float,
-                    width: float | None = None) -> Array:
+def section_average(
+    model: Model, sigma: Array, axis: int, coordinate: float, width: float | None = None
+) -> Array:
     """Mean stress (3, 3) [Pa] over particles with |X[:, axis] - coordinate| <= width/2
     (width defaults to dx: one particle layer)."""
     w = model.dx if width is None else width

@@ -48,8 +48,14 @@ class Simulation:
     is refused. ``log``: where progress lines go (``print`` by default; None for silence).
     """
 
-    def __init__(self, model: Model, dt: float | None = None, safety: float = DEFAULT_SAFETY,
-                 log: Callable[[str], None] | None = print, check_every: int = 50) -> None:
+    def __init__(
+        self,
+        model: Model,
+        dt: float | None = None,
+        safety: float = DEFAULT_SAFETY,
+        log: Callable[[str], None] | None = print,
+        check_every: int = 50,
+    ) -> None:
         self.model = model
         self.dt = check_dt(model, dt, safety)
         self.log = log or (lambda _msg: None)
@@ -59,14 +65,21 @@ class Simulation:
         self.free = (~constrained_mask(model)).astype(float)
         c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
         self.log(model.describe())
-        self.log(f"time step: c_P = {c_p:.1f} m/s, stable dt = {safety:g} * dx / c_P = {self.dt:.4g} s")
+        self.log(
+            f"time step: c_P = {c_p:.1f} m/s, stable dt = {safety:g} * dx / c_P = {self.dt:.4g} s"
+        )
         impose_kinematics(model, self.state, 0.0)
         self.forces(self.state)
         self._good = self.state.copy()
 
     # -- dynamic --------------------------------------------------------------------------
-    def run(self, steps: int | None = None, t_end: float | None = None,
-            callback: Callable[[Simulation], None] | None = None, every: int = 1) -> State:
+    def run(
+        self,
+        steps: int | None = None,
+        t_end: float | None = None,
+        callback: Callable[[Simulation], None] | None = None,
+        every: int = 1,
+    ) -> State:
         """Advance by ``steps`` steps or to time ``t_end`` [s]; ``callback(sim)`` every ``every`` steps."""
         if (steps is None) == (t_end is None):
             raise InputError("run", (steps, t_end), "exactly one of steps or t_end")
@@ -77,7 +90,10 @@ class Simulation:
         if n_steps < 0:
             raise InputError("steps", n_steps, "a number of steps >= 0")
         for k in range(n_steps):
-            verlet_step(self.model, self.state, self.forces, self.dt, self.free)
+            try:
+                verlet_step(self.model, self.state, self.forces, self.dt, self.free)
+            except SimulationError as exc:  # e.g. the neighbour search saw a particle fly off
+                self._fail(f"{exc} (at t = {self.state.t:.6g} s, step {self.state.step})")
             if (k + 1) % self.check_every == 0 or k + 1 == n_steps:
                 self._check()
             if callback is not None and (k + 1) % every == 0:
@@ -89,15 +105,19 @@ class Simulation:
         bad = ~(np.all(np.isfinite(s.u), axis=1) & np.all(np.isfinite(s.v), axis=1))
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            self._fail(f"particle {i} (reference position {m.X[i].tolist()}) has a non-finite "
-                       f"displacement or velocity at t = {s.t:.6g} s (step {s.step}); likely cause: "
-                       "the time step is too large for the stiffness, or a contact overlap too deep")
+            self._fail(
+                f"particle {i} (reference position {m.X[i].tolist()}) has a non-finite "
+                f"displacement or velocity at t = {s.t:.6g} s (step {s.step}); likely cause: "
+                "the time step is too large for the stiffness, or a contact overlap too deep"
+            )
         speed = np.sqrt(np.sum(s.v * s.v, axis=1))
         i = int(np.argmax(speed))
         if self.dt > stable_time_step(m, MAX_COURANT, speed[i]):
-            self._fail(f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
-                       f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
-                       "gone unstable (time step too large, or a load too violent)")
+            self._fail(
+                f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
+                f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
+                "gone unstable (time step too large, or a load too violent)"
+            )
         self._good = s.copy()
 
     def _fail(self, message: str) -> None:
@@ -130,8 +150,10 @@ class Simulation:
         res = self._residual()
         s.v[:] = 0.0
         info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)
-        self.log(f"static solve: {'converged' if info.converged else 'NOT converged'} in {it} iterations, "
-                 f"residual {res:.3g} (tol {tol:g}), {info.wall_time_s:.2f} s")
+        self.log(
+            f"static solve: {'converged' if info.converged else 'NOT converged'} in {it} iterations, "
+            f"residual {res:.3g} (tol {tol:g}), {info.wall_time_s:.2f} s"
+        )
         return info
 
     def _residual(self) -> float:

@@ -241,7 +241,13 @@ def pair_bond_virial_stress(X, u, volume, offsets, indices, c, beta, face2, h, s
             R = np.sqrt(R2)
             r = np.sqrt(r2)
             k_ij = 0.5 * (c[i] + c[j]) * (beta if R2 < face2 else 1.0)
-            mag = volume[j] * k_ij * kernel_w(CUBIC_SPLINE, R, h, dim) * _stretch(X, u, i, j, R, r) / r
+            mag = (
+                volume[j]
+                * k_ij
+                * kernel_w(CUBIC_SPLINE, R, h, dim)
+                * _stretch(X, u, i, j, R, r)
+                / r
+            )
             for a in range(dim):
                 for b in range(dim):
                     xa = (X[j, a] - X[i, a]) + (u[j, a] - u[i, a])
@@ -249,8 +255,9 @@ def pair_bond_virial_stress(X, u, volume, offsets, indices, c, beta, face2, h, s
                     sigma[i, a, b] += 0.5 * mag * xa * xb
 
 
-def pair_bond_constant(dim: int, plane: str, E: float, h: float, volume: float, dx: float,
-                       horizon: float) -> tuple[float, float, float]:
+def pair_bond_constant(
+    dim: int, plane: str, E: float, h: float, volume: float, dx: float, horizon: float
+) -> tuple[float, float, float]:
     """Calibrate the pair-bond lattice: isotropic, with Young's modulus E.
 
     For a complete family the linearised bond model has

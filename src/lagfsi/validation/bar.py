@@ -19,13 +19,14 @@ reported too: their error is a surface effect that shrinks under refinement.
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 
 from .. import boundary as bc
 from ..geometry import face_region
 from ..materials import STEEL, ElasticSolid
-from ..model import Model, ModelBuilder, SolidOptions
+from ..model import ModelBuilder, SolidOptions
 from ..results import reaction, section_average, stress
 from ..simulation import Simulation
 from .report import CaseResult
@@ -40,9 +41,15 @@ def _grip_layers(options: SolidOptions) -> int:
     return 2 * (int(np.ceil(options.horizon_dx - 1e-9)) - 1)
 
 
-def bar_run(counts=(5, 11, 5), dx: float = PAPER_DX, elongation: float = PAPER_ELONGATION,
-            ends: str = "roller", grip_layers: int | None = None, options: SolidOptions | None = None,
-            material: ElasticSolid = STEEL) -> dict:
+def bar_run(
+    counts=(5, 11, 5),
+    dx: float = PAPER_DX,
+    elongation: float = PAPER_ELONGATION,
+    ends: str = "roller",
+    grip_layers: int | None = None,
+    options: SolidOptions | None = None,
+    material: ElasticSolid = STEEL,
+) -> dict:
     """Solve the bar statically; return the measured quantities (SI) and the model."""
     opts = options or SolidOptions()
     layers = _grip_layers(opts) if grip_layers is None else grip_layers
@@ -74,9 +81,17 @@ def bar_run(counts=(5, 11, 5), dx: float = PAPER_DX, elongation: float = PAPER_E
     lateral = float(np.mean(widths))  # dd/d at mid-length, centre-to-centre of the outer columns
     nu_eff = -np.log1p(lateral) / np.log1p(eps)
     area = counts[0] * counts[2] * dx * dx
-    return {"model": model, "eps": eps, "sigma_mid": float(mid[1, 1]), "nu_eff": float(nu_eff),
-            "reaction": float(reaction(model, sim.state, "top")[1]), "area": area,
-            "iterations": info.iterations, "converged": info.converged, "grip_layers": layers}
+    return {
+        "model": model,
+        "eps": eps,
+        "sigma_mid": float(mid[1, 1]),
+        "nu_eff": float(nu_eff),
+        "reaction": float(reaction(model, sim.state, "top")[1]),
+        "area": area,
+        "iterations": info.iterations,
+        "converged": info.converged,
+        "grip_layers": layers,
+    }
 
 
 def _bar_case(name: str, sign: float) -> CaseResult:
@@ -86,48 +101,107 @@ def _bar_case(name: str, sign: float) -> CaseResult:
     base = bar_run(elongation=sign * PAPER_ELONGATION)
     eps = base["eps"]
     res.parameters = {
-        "material": {"E": E, "nu": nu, "rho": STEEL.rho}, "counts": [5, 11, 5], "dx": PAPER_DX,
-        "elongation_m": sign * PAPER_ELONGATION, "length_m": 11 * PAPER_DX, "strain": eps,
-        "solid": vars(base["model"].options), "grip_layers": base["grip_layers"],
-        "iterations": base["iterations"], "paper": {"sigma_MPa": 1.4758, "nu_eff": 0.34125},
+        "material": {"E": E, "nu": nu, "rho": STEEL.rho},
+        "counts": [5, 11, 5],
+        "dx": PAPER_DX,
+        "elongation_m": sign * PAPER_ELONGATION,
+        "length_m": 11 * PAPER_DX,
+        "strain": eps,
+        "solid": vars(base["model"].options),
+        "grip_layers": base["grip_layers"],
+        "iterations": base["iterations"],
+        "paper": {"sigma_MPa": 1.4758, "nu_eff": 0.34125},
     }
     s_ref = E * eps
-    res.add("sigma_axial", base["sigma_mid"], s_ref, 0.005, "roller ends, mid-length section vs E*eps")
-    res.add("reaction", base["reaction"], s_ref * base["area"], 0.005, "roller ends, grip force vs E*eps*A")
-    res.add("nu_eff", base["nu_eff"], nu, 0.01, "roller ends, eq. 12 at mid-length vs nu (paper: 0.341, 13 %)")
-    res.add("paper.sigma_axial", 1.4758e6 * sign, s_ref, None,
-            "the paper's stress figure against E*eps of its own inputs: it does not follow from them")
+    res.add(
+        "sigma_axial", base["sigma_mid"], s_ref, 0.005, "roller ends, mid-length section vs E*eps"
+    )
+    res.add(
+        "reaction",
+        base["reaction"],
+        s_ref * base["area"],
+        0.005,
+        "roller ends, grip force vs E*eps*A",
+    )
+    res.add(
+        "nu_eff",
+        base["nu_eff"],
+        nu,
+        0.01,
+        "roller ends, eq. 12 at mid-length vs nu (paper: 0.341, 13 %)",
+    )
+    res.add(
+        "paper.sigma_axial",
+        1.4758e6 * sign,
+        s_ref,
+        None,
+        "the paper's stress figure against E*eps of its own inputs: it does not follow from them",
+    )
     for counts, tag in (((5, 11, 5), "5x11x5"), ((10, 22, 10), "10x22x10")):
         dx = PAPER_DX * 5 / counts[0]
         thin = bar_run(counts, dx, sign * PAPER_ELONGATION, grip_layers=1)
-        res.add(f"thin_grip_{tag}.sigma_axial", thin["sigma_mid"], s_ref, None,
-                "one-layer roller grips: a surface error that shrinks with refinement")
+        res.add(
+            f"thin_grip_{tag}.sigma_axial",
+            thin["sigma_mid"],
+            s_ref,
+            None,
+            "one-layer roller grips: a surface error that shrinks with refinement",
+        )
         res.add(f"thin_grip_{tag}.nu_eff", thin["nu_eff"], nu, None, "one-layer roller grips")
         cl = bar_run(counts, dx, sign * PAPER_ELONGATION, ends="clamped")
-        res.add(f"clamped_{tag}.sigma_axial", cl["sigma_mid"], s_ref, None,
-                "clamped ends, mid-length; reference is the long-bar (Saint-Venant) limit E*eps, "
-                "which a bar of L/d = 2.2 does not reach")
+        res.add(
+            f"clamped_{tag}.sigma_axial",
+            cl["sigma_mid"],
+            s_ref,
+            None,
+            "clamped ends, mid-length; reference is the long-bar (Saint-Venant) limit E*eps, "
+            "which a bar of L/d = 2.2 does not reach",
+        )
         res.add(f"clamped_{tag}.nu_eff", cl["nu_eff"], nu, None, "clamped ends, mid-length vs nu")
     refined = bar_run((10, 22, 10), PAPER_DX / 2, sign * PAPER_ELONGATION)
-    res.add("refined_10x22x10.sigma_axial", refined["sigma_mid"], s_ref, 0.005, "roller ends, refined")
+    res.add(
+        "refined_10x22x10.sigma_axial", refined["sigma_mid"], s_ref, 0.005, "roller ends, refined"
+    )
     res.add("refined_10x22x10.nu_eff", refined["nu_eff"], nu, 0.01, "roller ends, refined")
     # the paper-literal pair springs, side by side: nu is pinned to the lattice's 1/4
     pair = SolidOptions(model="pair_bond")
-    pb = bar_run(elongation=sign * PAPER_ELONGATION, options=pair)
-    pb2 = bar_run((10, 22, 10), PAPER_DX / 2, sign * PAPER_ELONGATION, options=pair)
+    with warnings.catch_warnings():  # the pinned nu is the point of this comparison
+        warnings.simplefilter("ignore", UserWarning)
+        pb = bar_run(elongation=sign * PAPER_ELONGATION, options=pair)
+        pb2 = bar_run((10, 22, 10), PAPER_DX / 2, sign * PAPER_ELONGATION, options=pair)
     nu_lattice = pb["model"].nu_pinned
-    res.add("pair_bond.nu_eff", pb["nu_eff"], nu, None,
-            "paper-literal central springs at the paper's resolution, against the material's nu: "
-            "the expected limitation (softer surface bonds also shift it)")
+    res.add(
+        "pair_bond.nu_eff",
+        pb["nu_eff"],
+        nu,
+        None,
+        "paper-literal central springs at the paper's resolution, against the material's nu: "
+        "the expected limitation (softer surface bonds also shift it)",
+    )
     res.add("pair_bond_10x22x10.nu_eff", pb2["nu_eff"], nu, None, "pair springs, refined")
     # the surface effect of a bond model falls like dx: Richardson-extrapolate to dx -> 0
-    res.add("pair_bond.nu_extrapolated", 2 * pb2["nu_eff"] - pb["nu_eff"], nu_lattice, 0.02,
-            f"pair springs extrapolated to dx -> 0 against the lattice's pinned value {nu_lattice:g} "
-            f"(Cauchy relation lambda = G), not the material's {nu}")
-    res.add("pair_bond.sigma_axial", pb["sigma_mid"], s_ref, None,
-            "pair springs calibrated to E (virial stress); surface particles miss bonds")
-    res.add("pair_bond.sigma_extrapolated", 2 * pb2["sigma_mid"] - pb["sigma_mid"], s_ref, 0.01,
-            "pair springs extrapolated to dx -> 0 against E*eps")
+    res.add(
+        "pair_bond.nu_extrapolated",
+        2 * pb2["nu_eff"] - pb["nu_eff"],
+        nu_lattice,
+        0.02,
+        f"pair springs extrapolated to dx -> 0 against the lattice's pinned value {nu_lattice:g} "
+        f"(Cauchy relation lambda = G), not the material's {nu}",
+    )
+    res.add(
+        "pair_bond.sigma_axial",
+        pb["sigma_mid"],
+        s_ref,
+        None,
+        "pair springs calibrated to E (virial stress); surface particles miss bonds",
+    )
+    res.add(
+        "pair_bond.sigma_extrapolated",
+        2 * pb2["sigma_mid"] - pb["sigma_mid"],
+        s_ref,
+        0.01,
+        "pair springs extrapolated to dx -> 0 against E*eps",
+    )
     res.wall_time_s = time.perf_counter() - t0
     return res
 
@@ -142,8 +216,12 @@ def compression() -> CaseResult:
     return _bar_case("compression", -1.0)
 
 
-def shear_run(counts=(11, 3, 3), dx: float = PAPER_DX, delta: float = PAPER_SHEAR,
-              options: SolidOptions | None = None) -> dict:
+def shear_run(
+    counts=(11, 3, 3),
+    dx: float = PAPER_DX,
+    delta: float = PAPER_SHEAR,
+    options: SolidOptions | None = None,
+) -> dict:
     """Simple shear: bottom layer fixed, top layer moved along x; the z faces and x ends free.
 
     ``delta`` [m] is the shear displacement of the top face relative to the bottom face, so
@@ -171,8 +249,15 @@ def shear_run(counts=(11, 3, 3), dx: float = PAPER_DX, delta: float = PAPER_SHEA
     tau_mid = section_average(model, sig, 0, 0.5 * Lx)[0, 1]
     tau_max = float(np.max(sig[:, 0, 1]))
     R = reaction(model, sim.state, "top")[0]
-    return {"model": model, "gamma": gamma, "H": H, "tau_mid": float(tau_mid), "tau_max": tau_max,
-            "tau_reaction": float(R / (counts[0] * counts[2] * dx * dx)), "iterations": info.iterations}
+    return {
+        "model": model,
+        "gamma": gamma,
+        "H": H,
+        "tau_mid": float(tau_mid),
+        "tau_max": tau_max,
+        "tau_reaction": float(R / (counts[0] * counts[2] * dx * dx)),
+        "iterations": info.iterations,
+    }
 
 
 def shear() -> CaseResult:
@@ -181,16 +266,41 @@ def shear() -> CaseResult:
     r = shear_run()
     G = STEEL.G
     res = CaseResult("shear")
-    res.parameters = {"counts": [11, 3, 3], "dx": PAPER_DX, "delta_m": PAPER_SHEAR, "height_m": r["H"],
-                      "gamma": r["gamma"], "G": G, "solid": vars(r["model"].options),
-                      "iterations": r["iterations"],
-                      "paper": {"height_m": 0.093619, "gamma": 1.9593e-4, "tau_MPa": 15.8993}}
+    res.parameters = {
+        "counts": [11, 3, 3],
+        "dx": PAPER_DX,
+        "delta_m": PAPER_SHEAR,
+        "height_m": r["H"],
+        "gamma": r["gamma"],
+        "G": G,
+        "solid": vars(r["model"].options),
+        "iterations": r["iterations"],
+        "paper": {"height_m": 0.093619, "gamma": 1.9593e-4, "tau_MPa": 15.8993},
+    }
     ref = G * r["gamma"]
-    res.add("tau", r["tau_mid"], ref, 0.01, "mid-length section average vs G*gamma, gamma = delta/(3 dx)")
-    res.add("tau_max", r["tau_max"], ref, None, "largest particle shear stress (the paper's measure)")
-    res.add("tau_from_reaction", r["tau_reaction"], ref, None,
-            "grip force / grip area: lower, since the free x-ends carry no shear")
-    res.add("paper.tau", 15.8993e6, G * 1.9593e-4, None,
-            "the paper's figure against its own G*gamma with H = 4 dx (the model is 3 dx high)")
+    res.add(
+        "tau",
+        r["tau_mid"],
+        ref,
+        0.01,
+        "mid-length section average vs G*gamma, gamma = delta/(3 dx)",
+    )
+    res.add(
+        "tau_max", r["tau_max"], ref, None, "largest particle shear stress (the paper's measure)"
+    )
+    res.add(
+        "tau_from_reaction",
+        r["tau_reaction"],
+        ref,
+        None,
+        "grip force / grip area: lower, since the free x-ends carry no shear",
+    )
+    res.add(
+        "paper.tau",
+        15.8993e6,
+        G * 1.9593e-4,
+        None,
+        "the paper's figure against its own G*gamma with H = 4 dx (the model is 3 dx high)",
+    )
     res.wall_time_s = time.perf_counter() - t0
     return res

@@ -52,8 +52,13 @@ def exact_stress(grad_u: np.ndarray, lam: float, G: float, strain: str, plane: s
     return out
 
 
-def patch_run(plane: str, nu: float, strain: str = "linear", options: SolidOptions | None = None,
-              tol: float = 1e-12) -> dict:
+def patch_run(
+    plane: str,
+    nu: float,
+    strain: str = "linear",
+    options: SolidOptions | None = None,
+    tol: float = 1e-12,
+) -> dict:
     """Solve one patch test; return the worst interior stress error relative to |sigma_exact|."""
     dim = 3 if plane == "3d" else 2
     opts = options or SolidOptions(strain=strain)
@@ -79,24 +84,43 @@ def patch_run(plane: str, nu: float, strain: str = "linear", options: SolidOptio
     ref = exact_stress(grad, lam, material.G, opts.strain, model.plane)
     interior = ~on_boundary(model.X)
     err = np.max(np.abs(sig[interior] - ref), axis=(1, 2)) / np.max(np.abs(ref))
-    u_err = np.max(np.abs(sim.state.u[interior] - model.X[interior] @ grad.T)) / (np.abs(grad).max() * n * dx)
-    return {"error": float(err.max()), "u_error": float(u_err), "iterations": info.iterations,
-            "converged": info.converged, "n_interior": int(interior.sum()), "n": model.n}
+    u_err = np.max(np.abs(sim.state.u[interior] - model.X[interior] @ grad.T)) / (
+        np.abs(grad).max() * n * dx
+    )
+    return {
+        "error": float(err.max()),
+        "u_error": float(u_err),
+        "iterations": info.iterations,
+        "converged": info.converged,
+        "n_interior": int(interior.sum()),
+        "n": model.n,
+    }
 
 
 def patch() -> CaseResult:
     """Patch test in 3-D, plane strain and plane stress for nu in {0, 0.25, 0.3, 0.45}."""
     t0 = time.perf_counter()
     res = CaseResult("patch")
-    res.parameters = {"grad_u": GRAD_U.tolist(), "modes": list(MODES), "nu": list(NUS),
-                      "E": 200e9, "solid": vars(SolidOptions()), "strain_laws": ["linear", "svk"]}
+    res.parameters = {
+        "grad_u": GRAD_U.tolist(),
+        "modes": list(MODES),
+        "nu": list(NUS),
+        "E": 200e9,
+        "solid": vars(SolidOptions()),
+        "strain_laws": ["linear", "svk"],
+    }
     for plane in MODES:
         for nu in NUS:
             for strain in ("linear", "svk"):
                 r = patch_run(plane, nu, strain)
                 law = "Hooke" if strain == "linear" else "St Venant-Kirchhoff"
-                res.add(f"{plane}.nu={nu}.{strain}", r["error"], 0.0, 1e-6,
-                        f"max interior |sigma - sigma_exact| / |sigma_exact| against exact {law} "
-                        f"({r['n_interior']} of {r['n']} particles free, {r['iterations']} iterations)")
+                res.add(
+                    f"{plane}.nu={nu}.{strain}",
+                    r["error"],
+                    0.0,
+                    1e-6,
+                    f"max interior |sigma - sigma_exact| / |sigma_exact| against exact {law} "
+                    f"({r['n_interior']} of {r['n']} particles free, {r['iterations']} iterations)",
+                )
     res.wall_time_s = time.perf_counter() - t0
     return res

@@ -36,9 +36,14 @@ class Quantity:
         return bool(math.isfinite(self.value) and self.rel_error <= self.tolerance)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"value": float(self.value), "reference": float(self.reference),
-                "rel_error": float(self.rel_error), "tolerance": self.tolerance,
-                "pass": self.passed, "note": self.note}
+        return {
+            "value": float(self.value),
+            "reference": float(self.reference),
+            "rel_error": float(self.rel_error),
+            "tolerance": self.tolerance,
+            "pass": self.passed,
+            "note": self.note,
+        }
 
 
 @dataclass
@@ -48,8 +53,14 @@ class CaseResult:
     quantities: dict[str, Quantity] = field(default_factory=dict)
     wall_time_s: float = 0.0
 
-    def add(self, name: str, value: float, reference: float, tolerance: float | None = None,
-            note: str = "") -> Quantity:
+    def add(
+        self,
+        name: str,
+        value: float,
+        reference: float,
+        tolerance: float | None = None,
+        note: str = "",
+    ) -> Quantity:
         q = Quantity(float(value), float(reference), tolerance, note)
         self.quantities[name] = q
         return q
@@ -60,9 +71,13 @@ class CaseResult:
         return all(q.passed is not False for q in self.quantities.values())
 
     def to_dict(self) -> dict[str, Any]:
-        return {"case": self.case, "parameters": self.parameters,
-                "quantities": {k: q.to_dict() for k, q in self.quantities.items()},
-                "wall_time_s": self.wall_time_s, "pass": self.passed}
+        return {
+            "case": self.case,
+            "parameters": self.parameters,
+            "quantities": {k: q.to_dict() for k, q in self.quantities.items()},
+            "wall_time_s": self.wall_time_s,
+            "pass": self.passed,
+        }
 
     def write_json(self, path: str) -> None:
         write_json_atomic(path, self.to_dict())
@@ -87,12 +102,21 @@ def write_json_atomic(path: str, data: Any) -> None:
 
 def format_table(results: list[CaseResult]) -> str:
     """A Markdown table: case, quantity, model, reference, error, target, pass."""
-    rows = ["| case | quantity | model | reference | error | target | pass |",
-            "|---|---|---|---|---|---|---|"]
+    rows = [
+        "| case | quantity | model | reference | error | target | pass |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in results:
         for name, q in r.quantities.items():
-            target = "info" if q.tolerance is None else f"{q.tolerance:.2%}"
+            target = "info" if q.tolerance is None else _fraction(q.tolerance)
             verdict = {None: "–", True: "yes", False: "**NO**"}[q.passed]
-            rows.append(f"| {r.case} | {name} | {q.value:.6g} | {q.reference:.6g} | "
-                        f"{q.rel_error:.3%} | {target} | {verdict} |")
+            rows.append(
+                f"| {r.case} | {name} | {q.value:.6g} | {q.reference:.6g} | "
+                f"{_fraction(q.rel_error)} | {target} | {verdict} |"
+            )
     return "\n".join(rows)
+
+
+def _fraction(x: float) -> str:
+    """A relative error or tolerance: as a percentage, or in e-notation when tiny."""
+    return f"{x:.3%}" if x >= 1e-4 else f"{x:.1e}"
