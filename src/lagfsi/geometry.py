@@ -85,7 +85,84 @@ class Annulus:
         return (r2 >= self.inner**2) & (r2 <= self.outer**2)
 
 
-def fill(shape: Box | Disk | Annulus, dx: float) -> Array:
+@dataclass(frozen=True)
+class Cylinder:
+    """3-D circular cylinder: axis along ``axis`` (0, 1, 2), base centre ``base`` [m],
+    ``radius`` and ``length`` [m]."""
+
+    base: Sequence[float]
+    axis: int
+    radius: float
+    length: float
+
+    def bounds(self) -> tuple[Array, Array]:
+        c = np.asarray(self.base, float)
+        lo, hi = c - self.radius, c + self.radius
+        lo[self.axis], hi[self.axis] = c[self.axis], c[self.axis] + self.length
+        return lo, hi
+
+    def contains(self, points: Array) -> Array:
+        d = points - np.asarray(self.base, float)
+        along = d[:, self.axis]
+        d[:, self.axis] = 0.0
+        return (np.sum(d * d, axis=1) <= self.radius**2) & (along >= 0) & (along <= self.length)
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """2-D simple polygon with ``vertices`` [(x, y), ...] [m] (even-odd rule)."""
+
+    vertices: Sequence[Sequence[float]]
+
+    def bounds(self) -> tuple[Array, Array]:
+        v = np.asarray(self.vertices, float)
+        return v.min(axis=0), v.max(axis=0)
+
+    def contains(self, points: Array) -> Array:
+        v = np.asarray(self.vertices, float)
+        x, y = points[:, 0], points[:, 1]
+        inside = np.zeros(points.shape[0], bool)
+        for k in range(v.shape[0]):  # ray casting along +x
+            (x1, y1), (x2, y2) = v[k], v[(k + 1) % v.shape[0]]
+            crosses = (y1 > y) != (y2 > y)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x_cross = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+            inside ^= crosses & (x < x_cross)
+        return inside
+
+
+@dataclass(frozen=True)
+class Union:
+    """Points inside any of ``parts``."""
+
+    parts: Sequence
+
+    def bounds(self) -> tuple[Array, Array]:
+        b = [p.bounds() for p in self.parts]
+        return np.min([lo for lo, _ in b], axis=0), np.max([hi for _, hi in b], axis=0)
+
+    def contains(self, points: Array) -> Array:
+        return np.any([p.contains(points) for p in self.parts], axis=0)
+
+
+@dataclass(frozen=True)
+class Difference:
+    """Points inside ``base`` and inside none of ``minus``."""
+
+    base: object
+    minus: Sequence
+
+    def bounds(self) -> tuple[Array, Array]:
+        return self.base.bounds()
+
+    def contains(self, points: Array) -> Array:
+        out = self.base.contains(points)
+        for m in self.minus:
+            out &= ~m.contains(points)
+        return out
+
+
+def fill(shape, dx: float) -> Array:
     """Particle centres [m], shape (N, dim): lattice cells of side ``dx`` centred inside ``shape``.
 
     The lattice is anchored at ``shape.bounds()[0]`` so that a box of n*dx gets exactly n

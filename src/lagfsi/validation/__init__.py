@@ -21,10 +21,15 @@ CASES: dict[str, Callable[[], CaseResult]] = {
 __all__ = ["CASES", "CaseResult", "format_table", "run_case"]
 
 
-def run_case(name: str) -> CaseResult:
-    """Run one built-in case by name."""
+def run_case(name: str, out_dir: str | None = None) -> CaseResult:
+    """Run one built-in case by name; cases that draw figures write them into ``out_dir``."""
+    import inspect
+
     from ..errors import InputError
 
     if name not in CASES:
         raise InputError("case", name, f"one of {sorted(CASES)}")
-    return CASES[name]()
+    fn = CASES[name]
+    if out_dir is not None and "out_dir" in inspect.signature(fn).parameters:
+        return fn(out_dir=out_dir)
+    return fn()

@@ -23,10 +23,9 @@ import warnings
 
 import numpy as np
 
-from .. import boundary as bc
-from ..geometry import face_region
+from ..case import Case, builtin_case_dict
 from ..materials import STEEL, ElasticSolid
-from ..model import ModelBuilder, SolidOptions
+from ..model import SolidOptions
 from ..results import reaction, section_average, stress
 from ..simulation import Simulation
 from .report import CaseResult
@@ -34,7 +33,6 @@ from .report import CaseResult
 PAPER_DX = 0.0234  # m
 PAPER_ELONGATION = 0.8566e-6  # m
 PAPER_SHEAR = 18.3429e-6  # m
-TOL_STATIC = 1e-10
 
 
 def _grip_layers(options: SolidOptions) -> int:
@@ -50,25 +48,27 @@ def bar_run(
     options: SolidOptions | None = None,
     material: ElasticSolid = STEEL,
 ) -> dict:
-    """Solve the bar statically; return the measured quantities (SI) and the model."""
+    """Solve the bar of ``cases/tension.toml`` statically, with the given changes; return the
+    measured quantities (SI) and the model."""
     opts = options or SolidOptions()
     layers = _grip_layers(opts) if grip_layers is None else grip_layers
     L = counts[1] * dx
     eps = elongation / L
-    b = ModelBuilder(3, dx)
-    b.add_box("bar", counts, material)
-    comps = [1] if ends == "roller" else [0, 1, 2]
-
-    def field(X):
-        u = np.zeros_like(X)
-        u[:, 1] = eps * (X[:, 1] - 0.5 * L)
-        return u
-
-    for name, side in (("bottom", "min"), ("top", "max")):
-        b.add(bc.Displacement(face_region(name, 1, side, layers, dx), field, components=comps))
-    model = b.build(opts)
+    d = builtin_case_dict("tension")
+    d["simulation"]["dx"] = dx
+    d["solid"] = dict(vars(opts))
+    d["materials"] = {"steel": {"E": material.E, "nu": material.nu, "rho": material.rho}}
+    d["bodies"][0]["shape"] = {"type": "box", "counts": list(counts)}
+    for r in d["regions"]:
+        r["depth"] = layers
+    for c in d["conditions"]:
+        c["gradient"] = [[0.0, 0.0, 0.0], [0.0, eps, 0.0], [0.0, 0.0, 0.0]]
+        c["origin"] = [0.0, 0.5 * L, 0.0]
+        c["components"] = [1] if ends == "roller" else [0, 1, 2]
+    d.pop("output", None)
+    model = Case.from_dict(d).build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=TOL_STATIC)
+    info = sim.solve_static(tol=d["simulation"]["tol"])
     sig = stress(model, sim.state)
     mid = section_average(model, sig, 1, 0.5 * L)
     X, u = model.X, sim.state.u
@@ -230,20 +230,17 @@ def shear_run(
     """
     H = counts[1] * dx
     gamma = delta / H
-    b = ModelBuilder(3, dx)
-    b.add_box("block", counts, STEEL)
-    y0 = 0.5 * dx
-
-    def field(X):
-        u = np.zeros_like(X)
-        u[:, 0] = gamma * (X[:, 1] - y0)
-        return u
-
-    b.add(bc.Displacement(face_region("bottom", 1, "min", 1, dx), field))
-    b.add(bc.Displacement(face_region("top", 1, "max", 1, dx), field))
-    model = b.build(options or SolidOptions())
+    d = builtin_case_dict("shear")
+    d["simulation"]["dx"] = dx
+    d["solid"] = dict(vars(options or SolidOptions()))
+    d["bodies"][0]["shape"] = {"type": "box", "counts": list(counts)}
+    for c in d["conditions"]:
+        c["gradient"] = [[0.0, gamma, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+        c["origin"] = [0.0, 0.5 * dx, 0.0]
+    d.pop("output", None)
+    model = Case.from_dict(d).build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=TOL_STATIC)
+    info = sim.solve_static(tol=d["simulation"]["tol"])
     sig = stress(model, sim.state)
     Lx = counts[0] * dx
     tau_mid = section_average(model, sig, 0, 0.5 * Lx)[0, 1]

@@ -18,10 +18,9 @@ import time
 
 import numpy as np
 
-from .. import boundary as bc
-from ..geometry import Region
+from ..case import Case, builtin_case_dict
 from ..materials import ElasticSolid
-from ..model import ModelBuilder, SolidOptions
+from ..model import SolidOptions
 from ..results import stress
 from ..simulation import Simulation
 from .report import CaseResult
@@ -62,23 +61,27 @@ def patch_run(
     """Solve one patch test; return the worst interior stress error relative to |sigma_exact|."""
     dim = 3 if plane == "3d" else 2
     opts = options or SolidOptions(strain=strain)
-    dx = 0.01
+    d = builtin_case_dict("patch")
+    dx = d["simulation"]["dx"]
     material = ElasticSolid(E=200e9, nu=nu, rho=7800.0, name=f"nu={nu}")
     reach = int(np.ceil(opts.horizon_dx - 1e-9)) - 1
     depth = 2 * reach
     n = 2 * depth + (4 if dim == 3 else 6)
-    b = ModelBuilder(dim, dx, plane="strain" if plane == "3d" else plane)
-    b.add_box("block", (n,) * dim, material)
     grad = GRAD_U[:dim, :dim]
-    lo, hi = (depth - 0.5) * dx, (n - depth + 0.5) * dx
-
-    def on_boundary(X):
-        return ~np.all((X > lo) & (X < hi), axis=1)
-
-    b.add(bc.Displacement(Region("boundary", on_boundary), lambda X: X @ grad.T))
-    model = b.build(opts)
+    lo, hi = depth * dx, (n - depth) * dx  # between lattice layers: no centre on them
+    d["simulation"].update(dim=dim, plane="strain" if plane == "3d" else plane, tol=tol)
+    d["solid"] = dict(vars(opts))
+    d["materials"] = {"solid": {"E": material.E, "nu": nu, "rho": material.rho}}
+    d["bodies"][0]["shape"] = {"type": "box", "counts": [n] * dim}
+    d["regions"][0].update(lower=[lo] * dim, upper=[hi] * dim)
+    d["conditions"][0]["gradient"] = grad.tolist()
+    model = Case.from_dict(d).build()
     sim = Simulation(model, log=None)
     info = sim.solve_static(tol=tol)
+
+    def on_boundary(X):
+        return ~np.all((X >= lo) & (X <= hi), axis=1)
+
     sig = stress(model, sim.state)
     lam = material.lam_for(model.plane)
     ref = exact_stress(grad, lam, material.G, opts.strain, model.plane)

@@ -52,6 +52,7 @@ class CaseResult:
     parameters: dict[str, Any] = field(default_factory=dict)
     quantities: dict[str, Quantity] = field(default_factory=dict)
     wall_time_s: float = 0.0
+    figures: list[str] = field(default_factory=list)  # PNG files the case wrote (paths)
 
     def add(
         self,

@@ -1,0 +1,63 @@
+"""``lagfsi info``: what a case will do, before anything runs."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .case import Case
+from .integrator import stable_time_step
+
+#: Measured throughput of the bonded solid, particle-updates per second on 2 cores
+#: (benchmarks/solid_throughput.py, 3-D, 10k particles: 1.27e6). Used for the estimate only.
+SOLID_UPDATES_PER_S = 1.0e6
+#: Bytes per particle of the State's arrays, per (dim) component: u, v, a and three force
+#: arrays are (N, dim); H, P, A are (N, dim, dim).
+STATE_VECTORS, STATE_TENSORS = 7, 3
+
+
+def describe_case(case: Case) -> str:
+    """Particle counts, time step, run-time and memory estimates, and the chosen methods."""
+    model = case.build()
+    s = case.spec.simulation
+    d = model.dim
+    c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
+    dt = s.dt if s.dt is not None else stable_time_step(model, s.safety)
+    model_bytes = sum(v.nbytes for v in vars(model).values() if isinstance(v, np.ndarray))
+    state_bytes = model.n * 8 * (STATE_VECTORS * d + STATE_TENSORS * d * d)
+    total = model_bytes + state_bytes
+    lines = [f"case: {case.name}", model.describe()]
+    for k, name in enumerate(model.body_names):
+        mat = model.materials[k]
+        lines.append(
+            f"  body {name!r}: {int(np.sum(model.body_of == k))} particles of {mat.name} "
+            f"(E = {mat.E:.4g} Pa, nu = {mat.nu:g}, rho = {mat.rho:g} kg/m^3)"
+        )
+    for c in model.constraints:
+        lines.append(f"  condition: {c.kind} on {c.name!r} ({c.idx.size} particles)")
+    for load in model.loads:
+        lines.append(f"  load on {load.name!r}: total {load.force.sum(axis=0).tolist()} N")
+    lines.append(f"time step: c_P = {c_p:.1f} m/s, dt = {dt:.4g} s (Courant {s.safety:g})")
+    if s.mode == "dynamic":
+        steps = s.steps if s.steps is not None else int(np.ceil((s.end_time or 0.0) / dt))
+        lines.append(f"dynamic run: {steps} steps to t = {steps * dt:.4g} s")
+    else:
+        # dynamic relaxation needs O(a few wave transits) of the longest body dimension
+        span = np.ptp(model.X, axis=0).max() / model.dx + 1
+        steps = int(60 * span)
+        lines.append(
+            f"static solve: dynamic relaxation to tol = {s.tol:g}, about {steps} iterations "
+            f"(at most {s.max_iter})"
+        )
+    lines.append(
+        f"estimated run time: {model.n * steps / SOLID_UPDATES_PER_S:.3g} s "
+        f"(at {SOLID_UPDATES_PER_S:.2g} particle-updates/s), plus kernel compile on first use"
+    )
+    lines.append(
+        f"estimated memory: {total / 2**20:.3g} MiB ({total / model.n:.0f} B per particle)"
+    )
+    o = case.spec.output
+    lines.append(
+        f"output: VTK {'every ' + str(o.every) + ' steps' if o.every else 'final state'}"
+        f"{', checkpoints every ' + str(o.checkpoint_every) + ' steps' if o.checkpoint_every else ''}"
+    )
+    return "\n".join(lines)

@@ -1,0 +1,220 @@
+"""Running a case file: output cadence, progress, checkpoints, log file, run summary.
+
+``run_case(case, out_dir)`` is what ``lagfsi run CASE.toml`` does. The output folder gets
+``particles.pvd`` + ``particles_*.vtu`` (ParaView), ``series.csv`` (time, reactions of the
+listed regions [N], probe displacements [m]), ``checkpoint.npz`` (on a cadence, on Ctrl-C and
+on a blow-up: the last good state), ``run.log`` and ``summary.json``. All files are replaced
+atomically.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import signal
+import time
+from typing import Any
+
+import numpy as np
+
+from .case import Case
+from .errors import InputError, SimulationError
+from .io import checkpoint, write_text_atomic
+from .io.vtk import VtkSeries
+from .results import reaction
+from .simulation import Simulation
+
+PROGRESS_SECONDS = 5.0
+
+
+class Progress:
+    """Progress lines: step, simulated time, dt, wall time and ETA, at most every few seconds."""
+
+    def __init__(self, log: logging.Logger, total_steps: int, dt: float, start_step: int) -> None:
+        self.log, self.total, self.dt = log, total_steps, dt
+        self.start = time.perf_counter()
+        self.start_step = start_step
+        self.last = -1e9
+
+    def update(self, step: int, t: float, force: bool = False) -> None:
+        now = time.perf_counter()
+        if not force and now - self.last < PROGRESS_SECONDS:
+            return
+        self.last = now
+        wall = now - self.start
+        done = step - self.start_step
+        left = self.total - step
+        eta = wall / done * left if done > 0 else float("nan")
+        self.log.info(
+            f"step {step}/{self.total}  t = {t:.6g} s  dt = {self.dt:.4g} s  "
+            f"wall {wall:.1f} s  ETA {eta:.1f} s"
+        )
+
+
+def _logger(out_dir: str, quiet: bool) -> logging.Logger:
+    log = logging.getLogger(f"lagfsi.run.{os.path.abspath(out_dir)}")
+    log.handlers.clear()
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    fh = logging.FileHandler(os.path.join(out_dir, "run.log"))
+    fh.setFormatter(logging.Formatter("%(asctime)s %(message)s"))
+    log.addHandler(fh)
+    if not quiet:
+        sh = logging.StreamHandler()
+        sh.setFormatter(logging.Formatter("%(message)s"))
+        log.addHandler(sh)
+    return log
+
+
+class _Series:
+    """Reaction and probe time series, rewritten atomically as CSV at each output."""
+
+    def __init__(self, path: str, sim: Simulation, case: Case) -> None:
+        self.path, self.sim = path, sim
+        self.reactions = list(case.spec.output.reactions)
+        m = sim.model
+        self.probes = []
+        for p in case.spec.output.probes:
+            if len(p.point) != m.dim:
+                raise InputError(
+                    f"case.output.probes[{p.name}].point", p.point, f"{m.dim} coordinates in m"
+                )
+            self.probes.append(
+                (p.name, int(np.argmin(np.sum((m.X - np.asarray(p.point)) ** 2, axis=1))))
+            )
+        axes = "xyz"[: m.dim]
+        self.header = ["step", "time_s"]
+        self.header += [f"reaction_{r}_{a}_N" for r in self.reactions for a in axes]
+        self.header += [f"probe_{n}_u{a}_m" for n, _ in self.probes for a in axes]
+        self.rows: list[list[float]] = []
+
+    def record(self) -> None:
+        s = self.sim.state
+        row: list[float] = [s.step, s.t]
+        for r in self.reactions:
+            row += reaction(self.sim.model, s, r).tolist()
+        for _, i in self.probes:
+            row += s.u[i].tolist()
+        self.rows.append(row)
+
+    def write(self) -> None:
+        lines = [",".join(self.header)] + [",".join(f"{v:.17g}" for v in r) for r in self.rows]
+        write_text_atomic(self.path, "\n".join(lines) + "\n")
+
+    def last(self) -> dict[str, Any]:
+        return dict(zip(self.header, self.rows[-1], strict=True)) if self.rows else {}
+
+
+def run_case(
+    case: Case, out_dir: str, restart: str | None = None, quiet: bool = False
+) -> dict[str, Any]:
+    """Run ``case``, writing its outputs to ``out_dir``; returns the run summary."""
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+        probe = os.path.join(out_dir, ".write-test")
+        with open(probe, "w"):
+            pass
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(
+            "output folder", out_dir, f"a folder that can be written ({exc.strerror})"
+        ) from None
+    log = _logger(out_dir, quiet)
+    spec = case.spec
+    model = case.build()
+    sim = Simulation(model, dt=spec.simulation.dt, safety=spec.simulation.safety, log=log.info)
+    series = _Series(os.path.join(out_dir, "series.csv"), sim, case)
+    vtk = VtkSeries(out_dir) if spec.output.vtk else None
+    ckpt = os.path.join(out_dir, "checkpoint.npz")
+    t0 = time.perf_counter()
+    summary: dict[str, Any] = {
+        "case": case.spec.model_dump(mode="json"),
+        "particles": model.n,
+        "bonds": int(model.bond_offsets[-1]),
+        "dt_s": sim.dt,
+        "status": "running",
+    }
+    if restart:
+        checkpoint.restore(sim, checkpoint.load(restart))
+        log.info(f"restarted from {restart} at step {sim.state.step}, t = {sim.state.t:.6g} s")
+    try:
+        if spec.simulation.mode == "static":
+            info = sim.solve_static(tol=spec.simulation.tol, max_iter=spec.simulation.max_iter)
+            summary.update(
+                iterations=info.iterations, residual=info.residual, converged=info.converged
+            )
+            summary["status"] = "converged" if info.converged else "not converged"
+            _output(sim, series, vtk)
+        else:
+            _run_dynamic(case, sim, series, vtk, ckpt, log, summary)
+    except KeyboardInterrupt:
+        checkpoint.save(ckpt, sim, case.text)
+        log.info(f"interrupted at step {sim.state.step}: checkpoint written to {ckpt}")
+        summary["status"] = "interrupted"
+        _finish(out_dir, summary, sim, series, t0)
+        raise
+    except SimulationError as exc:
+        # the simulation rolled back to its last good state: keep it
+        checkpoint.save(ckpt, sim, case.text)
+        _output(sim, series, vtk)
+        summary.update(status="failed", error=str(exc))
+        log.info(f"run stopped: {exc}; last good state written to {ckpt} and the output series")
+        _finish(out_dir, summary, sim, series, t0)
+        raise
+    _finish(out_dir, summary, sim, series, t0)
+    log.info(f"done: {summary['status']}, {summary['wall_time_s']:.2f} s; output in {out_dir}")
+    return summary
+
+
+def _run_dynamic(case, sim, series, vtk, ckpt, log, summary) -> None:
+    s = case.spec.simulation
+    if s.steps is not None:
+        total = s.steps
+    elif s.end_time is not None:
+        total = int(np.ceil(s.end_time / sim.dt - 1e-9))
+    else:
+        raise InputError(
+            "case.simulation", "no end_time or steps", "end_time [s] or steps for a dynamic run"
+        )
+    out = case.spec.output
+    progress = Progress(log, total, sim.dt, sim.state.step)
+    if sim.state.step == 0:
+        _output(sim, series, vtk)
+    # chunk at every output / checkpoint boundary; chunking does not change the dynamics
+    marks = [k for k in (out.every, out.checkpoint_every) if k > 0]
+    previous = signal.getsignal(signal.SIGTERM)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill -TERM checkpoints too
+    try:
+        while sim.state.step < total:
+            step = sim.state.step
+            nxt = min([total] + [(step // k + 1) * k for k in marks])
+            sim.run(steps=min(nxt - step, 1000))
+            progress.update(sim.state.step, sim.state.t)
+            if out.every and sim.state.step % out.every == 0:
+                _output(sim, series, vtk)
+            if out.checkpoint_every and sim.state.step % out.checkpoint_every == 0:
+                checkpoint.save(ckpt, sim, case.text)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    progress.update(sim.state.step, sim.state.t, force=True)
+    if not (out.every and sim.state.step % out.every == 0):
+        _output(sim, series, vtk)
+    summary.update(status="finished", steps=sim.state.step, time_s=sim.state.t)
+
+
+def _output(sim: Simulation, series: _Series, vtk: VtkSeries | None) -> None:
+    series.record()
+    series.write()
+    if vtk is not None:
+        vtk.add(sim.model, sim.state)
+
+
+def _finish(out_dir: str, summary: dict, sim: Simulation, series: _Series, t0: float) -> None:
+    summary["wall_time_s"] = time.perf_counter() - t0
+    summary["final"] = series.last()
+    summary["step"] = sim.state.step
+    summary["time_s"] = sim.state.t
+    write_text_atomic(
+        os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=2, default=float)
+    )

@@ -1,0 +1,44 @@
+"""The validation report: Markdown (and a plain HTML copy) with the table of every case and
+the PNG plots the cases drew, the paper's own figures beside ours where it gives them."""
+
+from __future__ import annotations
+
+import html
+import os
+
+from ..io import write_text_atomic
+from .report import CaseResult, format_table
+
+
+def write_report(results: list[CaseResult], folder: str) -> str:
+    """Write ``report.md`` and ``report.html`` into ``folder``; returns the Markdown path."""
+    os.makedirs(folder, exist_ok=True)
+    parts = [
+        "# lagfsi validation report",
+        "",
+        "Every quantity is compared with its analytical reference (validation.md); "
+        "'info' rows are reported, not judged. Rows named `paper.*` hold the seed paper's "
+        "own figures against the correct reference.",
+        "",
+        "| case | pass | wall time [s] |",
+        "|---|---|---|",
+    ]
+    parts += [
+        f"| {r.case} | {'yes' if r.passed else '**NO**'} | {r.wall_time_s:.1f} |" for r in results
+    ]
+    for r in results:
+        parts += ["", f"## {r.case}", "", format_table([r]), ""]
+        notes = [f"- `{k}`: {q.note}" for k, q in r.quantities.items() if q.note]
+        parts += notes
+        for fig in r.figures:
+            rel = os.path.relpath(fig, folder)
+            parts += ["", f"![{r.case}]({rel})"]
+    md = "\n".join(parts) + "\n"
+    path = os.path.join(folder, "report.md")
+    write_text_atomic(path, md)
+    write_text_atomic(
+        os.path.join(folder, "report.html"),
+        "<!doctype html><meta charset='utf-8'><title>lagfsi validation</title>"
+        f"<pre>{html.escape(md)}</pre>",
+    )
+    return path
