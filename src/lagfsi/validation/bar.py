@@ -18,6 +18,7 @@ reported too: their error is a surface effect that shrinks under refinement.
 
 from __future__ import annotations
 
+import os
 import time
 import warnings
 
@@ -130,6 +131,7 @@ def _bar_case(name: str, sign: float) -> CaseResult:
         0.01,
         "roller ends, eq. 12 at mid-length vs nu (paper: 0.341, 13 %)",
     )
+    res.add("paper.nu_eff", 0.34125, nu, None, "the paper's nu_eff (its §4.1): 13 % off")
     res.add(
         "paper.sigma_axial",
         1.4758e6 * sign,
@@ -206,14 +208,46 @@ def _bar_case(name: str, sign: float) -> CaseResult:
     return res
 
 
-def tension() -> CaseResult:
+def _bar_figure(res: CaseResult, out_dir: str | None) -> CaseResult:
+    if out_dir is None:
+        return res
+    from .plots import bar_chart
+
+    rows = [
+        ("paper (pair contact)", "paper.nu_eff"),
+        ("roller 5x11x5", "nu_eff"),
+        ("roller 10x22x10", "refined_10x22x10.nu_eff"),
+        ("thin grip 5x11x5", "thin_grip_5x11x5.nu_eff"),
+        ("thin grip 10x22x10", "thin_grip_10x22x10.nu_eff"),
+        ("clamped 5x11x5", "clamped_5x11x5.nu_eff"),
+        ("clamped 10x22x10", "clamped_10x22x10.nu_eff"),
+        ("pair bond 5x11x5", "pair_bond.nu_eff"),
+        ("pair bond 10x22x10", "pair_bond_10x22x10.nu_eff"),
+        ("pair bond dx->0", "pair_bond.nu_extrapolated"),
+    ]
+    path = os.path.join(out_dir, f"{res.case}_nu.png")
+    res.figures.append(
+        bar_chart(
+            res,
+            rows,
+            STEEL.nu,
+            "effective Poisson ratio (eq. 12)",
+            f"{res.case}: lateral contraction of the paper's bar",
+            path,
+            [(0.25, "pair springs pinned at 1/4")],
+        )
+    )
+    return res
+
+
+def tension(out_dir: str | None = None) -> CaseResult:
     """The paper's bar pulled 0.8566 um."""
-    return _bar_case("tension", +1.0)
+    return _bar_figure(_bar_case("tension", +1.0), out_dir)
 
 
-def compression() -> CaseResult:
+def compression(out_dir: str | None = None) -> CaseResult:
     """The paper's bar pushed 0.8566 um."""
-    return _bar_case("compression", -1.0)
+    return _bar_figure(_bar_case("compression", -1.0), out_dir)
 
 
 def shear_run(
@@ -257,7 +291,7 @@ def shear_run(
     }
 
 
-def shear() -> CaseResult:
+def shear(out_dir: str | None = None) -> CaseResult:
     """The paper's 11 x 3 x 3 block sheared 18.3429 um."""
     t0 = time.perf_counter()
     r = shear_run()
@@ -300,4 +334,24 @@ def shear() -> CaseResult:
         "the paper's figure against its own G*gamma with H = 4 dx (the model is 3 dx high)",
     )
     res.wall_time_s = time.perf_counter() - t0
+    if out_dir is not None:
+        from .plots import bar_chart
+
+        rows = [
+            ("paper: numerical", "paper.tau"),
+            ("mid-length section", "tau"),
+            ("largest particle", "tau_max"),
+            ("grip force / area", "tau_from_reaction"),
+        ]
+        res.figures.append(
+            bar_chart(
+                res,
+                rows,
+                ref,
+                "shear stress [Pa]",
+                "shear: the paper's 11 x 3 x 3 block, gamma = delta / (3 dx)",
+                os.path.join(out_dir, "shear_tau.png"),
+                [(G * 1.9593e-4, "paper's own G*gamma (H = 4 dx)")],
+            )
+        )
     return res
