@@ -46,131 +46,130 @@ def displacement_gradient(X, u, volume, offsets, indices, Kinv, h, H):
     """H_i = F_i - I = [sum_j V_j w_ij (u_j - u_i) (x) X_ij] K_i^-1, (N, dim, dim), into ``H``.
 
     Summing displacement differences, not positions, keeps strains of 1e-9 exact in float64
-    (F - I would cancel to round-off).
+    (F - I would cancel to round-off). Accumulated in registers; the z terms vanish in 2-D.
     """
-    F = H
     n, dim = X.shape
+    three = dim == 3
     for i in nb.prange(n):
-        for a in range(dim):
-            for b in range(dim):
-                F[i, a, b] = 0.0
+        m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
         for k in range(offsets[i], offsets[i + 1]):
             j = indices[k]
-            r2 = 0.0
-            for a in range(dim):
-                r2 += (X[j, a] - X[i, a]) ** 2
-            w = kernel_w(CUBIC_SPLINE, np.sqrt(r2), h, dim) * volume[j]
-            for a in range(dim):
-                ua = u[j, a] - u[i, a]
-                for b in range(dim):
-                    F[i, a, b] += w * ua * (X[j, b] - X[i, b])
-        for a in range(dim):  # F_i <- M_i K_i^-1, row by row, no temporaries
-            m0 = F[i, a, 0]
-            m1 = F[i, a, 1]
-            m2 = F[i, a, 2] if dim == 3 else 0.0
-            for b in range(dim):
-                v = m0 * Kinv[i, 0, b] + m1 * Kinv[i, 1, b]
-                if dim == 3:
-                    v += m2 * Kinv[i, 2, b]
-                F[i, a, b] = v
-
-
-@nb.njit(cache=True, inline="always")
-def _pk1(H, i, lam, G, strain, S, E):
-    """First Piola-Kirchhoff stress of particle i into S (3, 3), from H = F - I; E is scratch."""
-    dim = H.shape[1]
-    tr = 0.0
-    for a in range(dim):
-        for b in range(dim):
-            if strain == STRAIN_LINEAR:
-                E[a, b] = 0.5 * (H[i, a, b] + H[i, b, a])
-            else:  # Green strain (H + H^T + H^T H)/2
-                c = 0.0
-                for k in range(dim):
-                    c += H[i, k, a] * H[i, k, b]
-                E[a, b] = 0.5 * (H[i, a, b] + H[i, b, a] + c)
-        tr += E[a, a]
-    for a in range(dim):
-        for b in range(dim):
-            E[a, b] = 2.0 * G * E[a, b] + (lam * tr if a == b else 0.0)
-    if strain == STRAIN_LINEAR:
-        for a in range(dim):
-            for b in range(dim):
-                S[a, b] = E[a, b]
-        return
-    for a in range(dim):  # P = F S2 = S2 + H S2
-        for b in range(dim):
-            c = E[a, b]
-            for k in range(dim):
-                c += H[i, a, k] * E[k, b]
-            S[a, b] = c
+            d0 = X[j, 0] - X[i, 0]
+            d1 = X[j, 1] - X[i, 1]
+            d2 = X[j, 2] - X[i, 2] if three else 0.0
+            w = kernel_w(CUBIC_SPLINE, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, dim) * volume[j]
+            a0 = (u[j, 0] - u[i, 0]) * w
+            a1 = (u[j, 1] - u[i, 1]) * w
+            a2 = (u[j, 2] - u[i, 2]) * w if three else 0.0
+            m00 += a0 * d0
+            m01 += a0 * d1
+            m02 += a0 * d2
+            m10 += a1 * d0
+            m11 += a1 * d1
+            m12 += a1 * d2
+            m20 += a2 * d0
+            m21 += a2 * d1
+            m22 += a2 * d2
+        for c in range(dim):  # H_i <- M_i K_i^-1, column c
+            k0 = Kinv[i, 0, c]
+            k1 = Kinv[i, 1, c]
+            k2 = Kinv[i, 2, c] if three else 0.0
+            H[i, 0, c] = m00 * k0 + m01 * k1 + m02 * k2
+            H[i, 1, c] = m10 * k0 + m11 * k1 + m12 * k2
+            if three:
+                H[i, 2, c] = m20 * k0 + m21 * k1 + m22 * k2
 
 
 @nb.njit(parallel=True, cache=True)
 def stress_times_kinv(H, Kinv, lam, G, strain, P, A):
-    """P_i = P(I + H_i) and A_i = P_i K_i^-1 for every particle (written into P, A)."""
+    """P_i = P(I + H_i) and A_i = P_i K_i^-1 for every particle (written into P, A).
+
+    The strain is formed in P's slot and turned into the stress in place, with A's slot as
+    scratch for S2 (St Venant-Kirchhoff, P = F S2), so no temporaries are allocated.
+    """
     n, dim = H.shape[0], H.shape[1]
     for i in nb.prange(n):
-        S = np.empty((3, 3))
-        E = np.empty((3, 3))
-        _pk1(H, i, lam[i], G[i], strain, S, E)
+        tr = 0.0
         for a in range(dim):
             for b in range(dim):
-                P[i, a, b] = S[a, b]
+                e = 0.5 * (H[i, a, b] + H[i, b, a])
+                if strain != STRAIN_LINEAR:  # Green strain (H + H^T + H^T H)/2
+                    for k in range(dim):
+                        e += 0.5 * H[i, k, a] * H[i, k, b]
+                P[i, a, b] = e
+            tr += P[i, a, a]
+        for a in range(dim):
+            for b in range(dim):
+                P[i, a, b] = 2.0 * G[i] * P[i, a, b] + (lam[i] * tr if a == b else 0.0)
+        if strain != STRAIN_LINEAR:  # P = F S2 = S2 + H S2
+            for a in range(dim):
+                for b in range(dim):
+                    A[i, a, b] = P[i, a, b]
+            for a in range(dim):
+                for b in range(dim):
+                    c = A[i, a, b]
+                    for k in range(dim):
+                        c += H[i, a, k] * A[i, k, b]
+                    P[i, a, b] = c
+        for a in range(dim):
+            for b in range(dim):
                 c = 0.0
                 for k in range(dim):
-                    c += S[a, k] * Kinv[i, k, b]
+                    c += P[i, a, k] * Kinv[i, k, b]
                 A[i, a, b] = c
 
 
 @nb.njit(parallel=True, cache=True)
 def correspondence_forces(X, u, volume, offsets, indices, H, A, E, h, alpha, f):
-    """Internal force f_i [N] (N, dim) of the correspondence model with hourglass control."""
+    """Internal force f_i [N] (N, dim) of the correspondence model with hourglass control.
+
+    Per bond: t = V_i V_j w (A_i + A_j) X_ij, plus the central hourglass force
+    -(alpha/2) V_i V_j w E_ij/|X|^2 (d_i + d_j) x_ij/|x_ij| (module docstring).
+    """
     n, dim = X.shape
+    three = dim == 3
     for i in nb.prange(n):
-        fi0 = 0.0
-        fi1 = 0.0
-        fi2 = 0.0
+        f0 = f1 = f2 = 0.0
         for k in range(offsets[i], offsets[i + 1]):
             j = indices[k]
-            R2 = 0.0
-            r2 = 0.0
-            for a in range(dim):
-                R2 += (X[j, a] - X[i, a]) ** 2
-                r2 += ((X[j, a] - X[i, a]) + (u[j, a] - u[i, a])) ** 2
-            R = np.sqrt(R2)
-            r = np.sqrt(r2)
-            vvw = volume[i] * volume[j] * kernel_w(CUBIC_SPLINE, R, h, dim)
-            # hourglass: summed departure of the bond from both particles' affine predictions
-            dsum = 0.0
-            for a in range(dim):
-                ua = u[j, a] - u[i, a]
-                pi = 0.0
-                pj = 0.0
-                for b in range(dim):
-                    pi += H[i, a, b] * (X[j, b] - X[i, b])
-                    pj += H[j, a, b] * (X[j, b] - X[i, b])
-                # (F_i X_ij - x_ij) = H_i X_ij - u_ij: no cancellation at tiny strain
-                dsum += ((pi - ua) + (pj - ua)) * ((X[j, a] - X[i, a]) + ua)
-            hg = -0.5 * alpha * vvw * 0.5 * (E[i] + E[j]) / R2 * dsum / (r * r)
-            for a in range(dim):
-                ti = 0.0
-                tj = 0.0
-                for b in range(dim):
-                    ti += A[i, a, b] * (X[j, b] - X[i, b])
-                    tj += A[j, a, b] * (X[j, b] - X[i, b])
-                xa = (X[j, a] - X[i, a]) + (u[j, a] - u[i, a])
-                v = vvw * (ti + tj) + hg * xa
-                if a == 0:
-                    fi0 += v
-                elif a == 1:
-                    fi1 += v
-                else:
-                    fi2 += v
-        f[i, 0] = fi0
-        f[i, 1] = fi1
-        if dim == 3:
-            f[i, 2] = fi2
+            X0 = X[j, 0] - X[i, 0]
+            X1 = X[j, 1] - X[i, 1]
+            X2 = X[j, 2] - X[i, 2] if three else 0.0
+            u0 = u[j, 0] - u[i, 0]
+            u1 = u[j, 1] - u[i, 1]
+            u2 = u[j, 2] - u[i, 2] if three else 0.0
+            x0 = X0 + u0
+            x1 = X1 + u1
+            x2 = X2 + u2
+            R2 = X0 * X0 + X1 * X1 + X2 * X2
+            r2 = x0 * x0 + x1 * x1 + x2 * x2
+            vvw = volume[i] * volume[j] * kernel_w(CUBIC_SPLINE, np.sqrt(R2), h, dim)
+            # (F X_ij - x_ij) = H X_ij - u_ij for both particles: no cancellation at tiny strain
+            e0 = (H[i, 0, 0] * X0 + H[i, 0, 1] * X1 - u0) + (H[j, 0, 0] * X0 + H[j, 0, 1] * X1 - u0)
+            e1 = (H[i, 1, 0] * X0 + H[i, 1, 1] * X1 - u1) + (H[j, 1, 0] * X0 + H[j, 1, 1] * X1 - u1)
+            e2 = 0.0
+            if three:
+                e0 += (H[i, 0, 2] + H[j, 0, 2]) * X2
+                e1 += (H[i, 1, 2] + H[j, 1, 2]) * X2
+                e2 = (H[i, 2, 0] * X0 + H[i, 2, 1] * X1 + H[i, 2, 2] * X2 - u2) + (
+                    H[j, 2, 0] * X0 + H[j, 2, 1] * X1 + H[j, 2, 2] * X2 - u2
+                )
+            hg = -0.25 * alpha * vvw * (E[i] + E[j]) / R2 * (e0 * x0 + e1 * x1 + e2 * x2) / r2
+            t0 = (A[i, 0, 0] * X0 + A[i, 0, 1] * X1) + (A[j, 0, 0] * X0 + A[j, 0, 1] * X1)
+            t1 = (A[i, 1, 0] * X0 + A[i, 1, 1] * X1) + (A[j, 1, 0] * X0 + A[j, 1, 1] * X1)
+            if three:
+                t0 += (A[i, 0, 2] + A[j, 0, 2]) * X2
+                t1 += (A[i, 1, 2] + A[j, 1, 2]) * X2
+                t2 = (A[i, 2, 0] * X0 + A[i, 2, 1] * X1 + A[i, 2, 2] * X2) + (
+                    A[j, 2, 0] * X0 + A[j, 2, 1] * X1 + A[j, 2, 2] * X2
+                )
+                f2 += vvw * t2 + hg * x2
+            f0 += vvw * t0 + hg * x0
+            f1 += vvw * t1 + hg * x1
+        f[i, 0] = f0
+        f[i, 1] = f1
+        if three:
+            f[i, 2] = f2
 
 
 @nb.njit(cache=True, inline="always")
