@@ -128,5 +128,70 @@ def validate(case: str | None, json_path: str | None, report_dir: str | None) ->
         sys.exit(1)
 
 
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, exists=True))
+@click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="KEY=V1,V2,...",
+    help="A case-file key and its values (dotted path, e.g. simulation.dx=0.01,0.005). "
+    "Several --set give their product.",
+)
+@click.option(
+    "--table",
+    type=click.Path(dir_okay=False, exists=True),
+    default=None,
+    help="A CSV file: one run per row, the header names the keys.",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=None,
+    help="Sweep folder (default out/sweep-<case name>).",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Local Dask workers (default: one per core).",
+)
+@click.option("--scheduler", default=None, help="Address of an existing Dask scheduler.")
+@click.option("--resume", is_flag=True, help="Skip runs whose results are already complete.")
+def sweep(
+    case_file: str,
+    sets: tuple[str, ...],
+    table: str | None,
+    out_dir: str | None,
+    workers: int | None,
+    scheduler: str | None,
+    resume: bool,
+) -> None:
+    """Run every combination of case-file values on Dask and write one results table."""
+    from .sweep import parse_set, read_table
+    from .sweep import sweep as run_sweep
+
+    name = os.path.splitext(os.path.basename(case_file))[0]
+    out_dir = out_dir or os.path.join("out", f"sweep-{name}")
+    try:
+        settings = dict(parse_set(s) for s in sets)
+        rows = read_table(table) if table else None
+        results = run_sweep(
+            case_file,
+            settings,
+            rows,
+            out_dir,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            progress=lambda m: click.echo(m, err=True),
+        )
+    except InputError as exc:
+        raise click.ClickException(str(exc)) from exc
+    failed = [r for r in results if r.get("status") == "failed"]
+    click.echo(f"{len(results)} runs, {len(failed)} failed: {out_dir}/results.csv")
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -1,0 +1,14 @@
+"""Task wrappers for the sweep tests, shipped to Dask workers by value."""
+
+import os
+
+from lagfsi.sweep import _run_one
+
+
+def die_once(case_data, folder, run_dir, params):
+    """Kill the worker process the first time a run with marker params is attempted."""
+    marker = os.path.join(os.path.dirname(run_dir), f".died-{os.path.basename(run_dir)}")
+    if params.get("materials.steel.nu") == 0.25 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os._exit(1)  # the worker dies mid-run
+    return _run_one(case_data, folder, run_dir, params)
