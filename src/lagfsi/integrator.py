@@ -1,14 +1,23 @@
 """The one place that orders a step: forces, kicks, drift, boundary conditions; the time step.
 
 Explicit velocity Verlet (kick-drift-kick; e.g. Allen & Tildesley, *Computer Simulation of
-Liquids*, §3.2):
-    v <- v + dt/2 a;  u <- u + dt v;  impose kinematic conditions at t + dt;
-    a <- f(u)/m;      v <- v + dt/2 a;  impose velocities.
+Liquids*, §3.2), rigid bodies alongside the particles:
+    v <- v + dt/2 a;  free rigid bodies: V, w kicked by dt/2 (contact force, gravity);
+    u <- u + dt v;    free rigid bodies drift, prescribed ones move to their pose at t + dt;
+    impose kinematic conditions at t + dt;
+    a <- f(u)/m (bonds, unlinked contact, rigid contact, loads);
+    v <- v + dt/2 a;  free rigid bodies kicked by dt/2.
 Dynamic relaxation for quasi-static solves (Underwood 1983; adaptive damping of Kilic &
 Madenci 2010, Theor. Appl. Fract. Mech. 53:194):
     v^{n+1/2} = ((2 - c dt) v^{n-1/2} + 2 dt a^n)/(2 + c dt),  u^{n+1} = u^n + dt v^{n+1/2},
     c = 2 sqrt(u^T K_loc u / u^T u),  K_loc,i = -(a_i^n - a_i^{n-1})/(dt v_i^{n-1/2}),
-with real masses and the stable step, over the free components only.
+with real masses and the stable step, over the free components only; rigid bodies are held
+(at their final prescribed displacement) during a relaxation.
+
+Stable step (validation.md §9): the solid alone has omega_max <= 2 c_P / dx (measured, see
+MAX_COURANT); a rigid contact spring k_c on a particle of mass m adds at most k_c / m to
+omega^2 (a diagonal stiffness), so dt = safety * 2 / sqrt((2 (c_P + |v|) / dx)^2 + k_c / m),
+which is safety * dx / (c_P + |v|) without rigid bodies.
 """
 
 from __future__ import annotations
@@ -16,7 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import boundary as bcs
-from .contact import ContactList, contact_forces
+from . import rigid as rb
+from .contact import ContactList, contact_forces, rigid_contact_forces
 from .errors import InputError
 from .model import Model
 from .solid import (
@@ -38,12 +48,17 @@ MAX_COURANT = 0.8
 
 
 def stable_time_step(model: Model, safety: float = DEFAULT_SAFETY, max_speed: float = 0.0) -> float:
-    """dt = safety * dx / (c_P + |v|max) [s], c_P = sqrt((lambda + 2G)/rho) of the fastest material.
+    """dt = safety * 2 / sqrt((2 (c_P + |v|max) / dx)^2 + omega_c^2) [s] (module docstring).
 
-    validation.md §9: the P-wave, not sqrt(E/rho), is the fastest wave.
+    c_P = sqrt((lambda + 2G)/rho) of the fastest material (validation.md §9: the P-wave, not
+    sqrt(E/rho), is the fastest wave); omega_c^2 = max k_c / m of the rigid contacts (0 if
+    none, and then dt = safety * dx / (c_P + |v|max)).
     """
     c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
-    return safety * model.dx / (c_p + max_speed)
+    w2 = rb.contact_omega2(model)
+    if w2 == 0.0:
+        return safety * model.dx / (c_p + max_speed)
+    return safety * 2.0 / np.sqrt((2.0 * (c_p + max_speed) / model.dx) ** 2 + w2)
 
 
 class ForceEvaluator:
@@ -57,6 +72,13 @@ class ForceEvaluator:
         for load in model.loads:
             np.add.at(self.constant_ext, load.idx, load.force)
         self.constant_ext += model.mass[:, None] * model.body_accel
+        # rigid contact: half-sizes, normal penalties and per-body scratch (force, point)
+        self.r_c = 0.5 * model.size
+        k_cube = model.p_modulus * model.size ** (model.dim - 2) * model.thickness
+        self.k_n = [r.contact.stiffness * k_cube for r in model.rigid]
+        self.f_body = np.zeros((model.n, model.dim))
+        self.points = np.zeros((model.n, model.dim))
+        self.rigid_touching = np.zeros(len(model.rigid), np.int64)
 
     def __call__(self, state: State) -> None:
         m = self.model
@@ -106,9 +128,40 @@ class ForceEvaluator:
             m.bond_indices,
             state.f_contact,
         )
-        # 3. external loads and body force
+        # 3. rigid bodies: penalty contact with the particles; the reaction on each body
+        if m.rigid:
+            self._rigid(state, x)
+        # 4. external loads and body force
         state.f_ext[:] = self.constant_ext
         state.a[:] = state.force / m.mass[:, None]
+
+    def _rigid(self, state: State, x: Array) -> None:
+        m = self.model
+        state.f_rigid[:] = 0.0
+        friction = state.x_last.shape[0] == m.n
+        x_last = state.x_last if friction else x
+        for b, body in enumerate(m.rigid):
+            c = body.contact
+            mu = c.friction if friction else 0.0
+            self.rigid_touching[b] = rigid_contact_forces(
+                x, self.r_c, self.k_n[b], c.tangential_stiffness, mu, body.kind, body.params,
+                body.members, body.bound, state.rb_x[b], state.rb_Q[b], x_last,
+                state.rb_x_last[b], state.rb_Q_last[b], state.rb_slip[b], self.f_body,
+                self.points,
+            )  # fmt: skip
+            state.f_rigid += self.f_body
+            state.rb_force[b] = -self.f_body.sum(axis=0)  # the particles push back on the body
+            arm = self.points - state.rb_x[b]
+            if m.dim == 2:
+                state.rb_torque[b, 2] = -np.sum(
+                    arm[:, 0] * self.f_body[:, 1] - arm[:, 1] * self.f_body[:, 0]
+                )
+            else:
+                state.rb_torque[b] = -np.cross(arm, self.f_body).sum(axis=0)
+        if friction:
+            state.x_last[:] = x
+        state.rb_x_last[:] = state.rb_x
+        state.rb_Q_last[:] = state.rb_Q
 
 
 def impose_kinematics(model: Model, state: State, t: float, static: bool = False) -> None:
@@ -137,21 +190,32 @@ def constrained_mask(model: Model) -> Array:
 def verlet_step(model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array) -> None:
     """One kick-drift-kick step of size dt [s]; ``free`` is (N, dim) float 1/0 of free components."""
     state.v += 0.5 * dt * state.a * free
+    rb.kick(model, state, 0.5 * dt)
     state.u += dt * state.v
+    rb.drift(model, state, dt)
     state.t += dt
     state.step += 1
+    rb.impose(model, state, state.t, dt)
     impose_kinematics(model, state, state.t)
     forces(state)
     state.v += 0.5 * dt * state.a * free
+    rb.kick(model, state, 0.5 * dt)
 
 
 class Relaxation:
     """Adaptive dynamic relaxation (see module docstring); one :meth:`step` per iteration."""
 
     def __init__(
-        self, model: Model, state: State, forces: ForceEvaluator, dt: float, free: Array
+        self,
+        model: Model,
+        state: State,
+        forces: ForceEvaluator,
+        dt: float,
+        free: Array,
+        rigid_displacement: dict | None = None,
     ) -> None:
         self.model, self.state, self.forces, self.dt, self.free = model, state, forces, dt, free
+        rb.hold_static(model, state, rigid_displacement)
         impose_kinematics(model, state, 0.0, static=True)
         state.v[:] = 0.0
         forces(state)

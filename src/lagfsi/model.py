@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import boundary as bcs
+from . import rigid as rb
 from .bonds import build_bonds, check_horizon, shape_tensor_inverse
 from .errors import InputError, check_positive
 from .geometry import Box, Region, fill
@@ -103,6 +104,7 @@ class Model:
     loads: list[bcs.Load] = field(default_factory=list)
     body_accel: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (N, dim) [m/s^2]
     regions: dict[str, Array] = field(default_factory=dict)
+    rigid: list[rb.RigidBody] = field(default_factory=list)  # rigid bodies (lagfsi.rigid)
 
     @property
     def face_bond2(self) -> float:
@@ -137,11 +139,19 @@ class Model:
     def describe(self) -> str:
         nb = int(self.bond_offsets[-1])
         mode = "3-D" if self.dim == 3 else f"2-D plane {self.plane}, thickness {self.thickness} m"
-        return (
+        text = (
             f"{self.n} particles in {len(self.body_names)} bodies ({mode}), dx = {self.dx:g} m, "
             f"{nb} bond entries ({nb / max(self.n, 1):.1f} per particle), solid model "
             f"{self.options.model}/{self.options.strain}, horizon {self.options.horizon_dx:g} dx"
         )
+        if self.rigid:
+            parts = [
+                f"{r.name} ({type(r.shape).__name__}, {type(r.motion).__name__.lower()}, "
+                f"kappa_r {r.contact.stiffness:g}, mu {r.contact.friction:g})"
+                for r in self.rigid
+            ]
+            text += "; rigid bodies: " + ", ".join(parts)
+        return text
 
 
 class ModelBuilder:
@@ -163,6 +173,7 @@ class ModelBuilder:
         self.bodies: list[Body] = []
         self.conditions: list = []
         self.named_regions: list[Region] = []
+        self.rigid_specs: list[tuple] = []
 
     def add_body(self, name: str, shape, material: ElasticSolid) -> ModelBuilder:
         """Fill ``shape`` (a geometry shape) with particles of ``material``."""
@@ -197,6 +208,23 @@ class ModelBuilder:
         if not np.all(np.isfinite(pts)):
             raise InputError(f"body[{name}].points", "non-finite", "finite coordinates in m")
         self.bodies.append(Body(name, pts, material))
+        return self
+
+    def add_rigid(
+        self,
+        name: str,
+        shape,
+        motion: rb.Prescribed | rb.Free | None = None,
+        contact: rb.RigidContact | None = None,
+    ) -> ModelBuilder:
+        """A rigid body (:mod:`lagfsi.rigid`): ``shape`` (RigidDisk, RigidSphere, RigidCylinder,
+        HalfSpace, RigidBox, ParticleRigid), ``motion`` (Prescribed, default: held in place; or
+        Free) and ``contact`` options (RigidContact: penalty stiffness, friction)."""
+        taken = [b.name for b in self.bodies] + [r[0] for r in self.rigid_specs]
+        if not isinstance(name, str) or name in taken:
+            raise InputError("rigid.name", name, "a name not used by another body")
+        rb.resolve(name, shape, motion, contact, self.dim)  # checks now, resolves in build
+        self.rigid_specs.append((name, shape, motion, contact))
         return self
 
     def add(self, condition) -> ModelBuilder:
@@ -288,6 +316,8 @@ class ModelBuilder:
             body_accel=np.zeros((n, self.dim)),
         )
         self._resolve_conditions(model)
+        model.rigid = [rb.resolve(*spec, self.dim) for spec in self.rigid_specs]
+        _check_rigid_overlap(model)
         return model
 
     def _check_overlap(self, X: Array, body_of: Array) -> None:
@@ -346,6 +376,30 @@ class ModelBuilder:
                 model.constraints.append(con)
             else:
                 model.loads.append(bcs.resolve_load(c, idx, particle_area, model.normals))
+
+
+def _check_rigid_overlap(model: Model) -> None:
+    """Refuse a set-up where a particle centre starts inside a rigid body (a deeper overlap
+    than a cube's half-size: almost certainly a mistake, and a violent first step)."""
+    from .contact import rigid_contact_forces
+
+    f = np.zeros_like(model.X)
+    pt = np.zeros_like(model.X)
+    for body in model.rigid:
+        eye = np.eye(model.dim)
+        rigid_contact_forces(
+            model.X, np.zeros(model.n), np.ones(model.n), 1.0, 0.0, body.kind, body.params,
+            body.members, body.bound, body.x0, eye, model.X, body.x0, eye,
+            np.zeros((0, model.dim)), f, pt,
+        )  # fmt: skip
+        inside = np.flatnonzero(np.linalg.norm(f, axis=1) > 0)
+        if inside.size:
+            i = int(inside[0])
+            raise InputError(
+                f"rigid[{body.name}]",
+                f"particle {i} at {model.X[i].tolist()} starts inside it",
+                "a rigid body that no particle centre is inside at t = 0",
+            )
 
 
 def _body_index(names: list[str], name: str) -> int:

@@ -143,3 +143,172 @@ def brute_force_csr(x: Array, radius: float) -> tuple[Array, Array]:
     offsets[1:] = np.cumsum([r.size for r in rows])
     indices = np.concatenate(rows) if rows else np.zeros(0, np.int32)
     return offsets, indices.astype(np.int32)
+
+
+# ---------------------------------------------------------------------------------------------
+# Periodic boxes (added for the fluid, issue 4): the same CSR, with minimum-image distances
+
+
+def minimum_image(d: Array, period: Array) -> Array:
+    """Separation vectors ``d`` (M, dim) [m] wrapped to the nearest image; ``period`` (dim,) is
+    the box length along each periodic axis and 0 along the others."""
+    out = np.array(d, dtype=np.float64, copy=True)
+    for a in range(out.shape[1]):
+        if period[a] > 0.0:
+            out[:, a] -= period[a] * np.round(out[:, a] / period[a])
+    return out
+
+
+def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
+    """Cell coordinates (N, 3), grid shape (3,) and the wrapped positions for a periodic search.
+
+    Along a periodic axis the box [lower, lower + period) is cut into floor(period/radius)
+    cells (at least 3, so that the 3 cells around a particle are distinct); along the others
+    the grid spans the points as in :func:`neighbor_csr`.
+    """
+    if not np.all(np.isfinite(x)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(x), axis=1))[0])
+        raise SimulationError(
+            f"neighbour search: particle {bad} has a non-finite position {x[bad]}"
+        )
+    dim = x.shape[1]
+    xw = x.copy()
+    shape = np.ones(3, np.int64)
+    coords = np.zeros((x.shape[0], 3), np.int64)
+    for a in range(dim):
+        if period[a] > 0.0:
+            n_cells = int(np.floor(period[a] / radius))
+            if n_cells < 3:
+                raise InputError(
+                    f"periodic box length along axis {a}",
+                    float(period[a]),
+                    f"at least 3 search radii ({3 * radius:g} m)",
+                )
+            xw[:, a] = lower[a] + np.mod(x[:, a] - lower[a], period[a])
+            cell = period[a] / n_cells
+            shape[a] = n_cells
+            coords[:, a] = np.minimum(np.floor((xw[:, a] - lower[a]) / cell), n_cells - 1)
+        else:
+            lo = x[:, a].min()
+            shape[a] = int(np.floor((x[:, a].max() - lo) / radius)) + 1
+            coords[:, a] = np.minimum(np.floor((x[:, a] - lo) / radius), shape[a] - 1)
+    if np.prod(shape.astype(float)) > MAX_CELLS_PER_PARTICLE * x.shape[0] + 4096:
+        far = int(np.argmax(np.sum((x - np.median(x, axis=0)) ** 2, axis=1)))
+        raise SimulationError(
+            f"neighbour search: {shape.tolist()} cells of {radius} m for {x.shape[0]} particles; "
+            f"particle {far} at {x[far].tolist()} has most likely left the domain"
+        )
+    return coords, shape, np.ascontiguousarray(xw)
+
+
+@nb.njit(cache=True)
+def _visit_periodic(i, x, coords, shape, periodic, period, order, start, r2max, out, count, pos):
+    """As :func:`_visit`, with the cell index wrapped and the distance taken to the nearest image
+    along the periodic axes."""
+    dim = x.shape[1]
+    n_found = 0
+    lo = np.empty(3, np.int64)
+    hi = np.empty(3, np.int64)
+    for a in range(3):
+        if periodic[a]:
+            lo[a], hi[a] = coords[i, a] - 1, coords[i, a] + 2
+        else:
+            lo[a], hi[a] = max(coords[i, a] - 1, 0), min(coords[i, a] + 2, shape[a])
+    for ax in range(lo[0], hi[0]):
+        bx = ax % shape[0]
+        for ay in range(lo[1], hi[1]):
+            by = ay % shape[1]
+            for az in range(lo[2], hi[2]):
+                c = (bx * shape[1] + by) * shape[2] + az % shape[2]
+                for k in range(start[c], start[c + 1]):
+                    j = order[k]
+                    if j == i:
+                        continue
+                    r2 = 0.0
+                    for d in range(dim):
+                        dd = x[j, d] - x[i, d]
+                        if period[d] > 0.0:
+                            dd -= period[d] * np.rint(dd / period[d])
+                        r2 += dd * dd
+                    if r2 < r2max:
+                        if not count:
+                            out[pos + n_found] = j
+                        n_found += 1
+    return n_found
+
+
+@nb.njit(parallel=True, cache=True)
+def _csr_periodic(x, coords, shape, periodic, period, order, start, radius):
+    n = x.shape[0]
+    r2max = radius * radius
+    counts = np.zeros(n, np.int64)
+    dummy = np.empty(0, np.int32)
+    for i in nb.prange(n):
+        counts[i] = _visit_periodic(
+            i, x, coords, shape, periodic, period, order, start, r2max, dummy, True, 0
+        )
+    offsets = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        offsets[i + 1] = offsets[i] + counts[i]
+    indices = np.empty(offsets[n], np.int32)
+    for i in nb.prange(n):
+        lo = offsets[i]
+        _visit_periodic(i, x, coords, shape, periodic, period, order, start, r2max, indices, False, lo)
+        for a in range(lo + 1, offsets[i + 1]):
+            v = indices[a]
+            b = a - 1
+            while b >= lo and indices[b] > v:
+                indices[b + 1] = indices[b]
+                b -= 1
+            indices[b + 1] = v
+    return offsets, indices
+
+
+def neighbor_csr_periodic(
+    x: Array, radius: float, lower, period
+) -> tuple[Array, Array]:
+    """:func:`neighbor_csr` in a box that is periodic along some axes.
+
+    ``lower`` (dim,) [m]: the box's lower corner; ``period`` (dim,) [m]: the box length along
+    each periodic axis, 0 along the others (which are open, as in :func:`neighbor_csr`). A pair
+    is listed when the distance to the nearest periodic image is below ``radius`` [m]; points
+    may lie outside the box (they are wrapped for the search, not moved). A periodic length
+    must hold at least 3 search radii, so that a pair is never listed twice. Rows are sorted
+    ascending; the same answer whatever the thread count.
+    """
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] not in (2, 3):
+        raise InputError("positions", x.shape, "an array of shape (N, 2) or (N, 3)")
+    if not (radius > 0.0 and np.isfinite(radius)):
+        raise InputError("radius", radius, "a finite number > 0")
+    dim = x.shape[1]
+    lower_a = np.asarray(lower, np.float64).reshape(-1)
+    period_a = np.asarray(period, np.float64).reshape(-1)
+    if lower_a.size != dim or not np.all(np.isfinite(lower_a)):
+        raise InputError("lower", lower, f"{dim} finite coordinates [m]")
+    if period_a.size != dim or not np.all(np.isfinite(period_a)) or np.any(period_a < 0):
+        raise InputError("period", period, f"{dim} box lengths >= 0 [m] (0: not periodic)")
+    if x.shape[0] == 0:
+        return np.zeros(1, np.int64), np.zeros(0, np.int32)
+    coords, shape, xw = _periodic_grid(x, float(radius), lower_a, period_a)
+    periodic = np.zeros(3, np.bool_)
+    periodic[:dim] = period_a > 0.0
+    order, start = _bin(coords, shape)
+    return _csr_periodic(xw, coords, shape, periodic, period_a, order, start, float(radius))
+
+
+def brute_force_csr_periodic(x: Array, radius: float, period) -> tuple[Array, Array]:
+    """The O(N^2) oracle for :func:`neighbor_csr_periodic` (tests only)."""
+    x = np.asarray(x, float)
+    period = np.asarray(period, float)
+    d = x[:, None, :] - x[None, :, :]
+    for a in range(x.shape[1]):
+        if period[a] > 0:
+            d[..., a] -= period[a] * np.round(d[..., a] / period[a])
+    d2 = np.sum(d * d, axis=-1)
+    np.fill_diagonal(d2, np.inf)
+    rows = [np.flatnonzero(row < radius * radius).astype(np.int32) for row in d2]
+    offsets = np.zeros(len(rows) + 1, np.int64)
+    offsets[1:] = np.cumsum([r.size for r in rows])
+    indices = np.concatenate(rows) if rows else np.zeros(0, np.int32)
+    return offsets, indices.astype(np.int32)

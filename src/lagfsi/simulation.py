@@ -8,11 +8,12 @@ cause, and the simulation's state is rolled back to the last good check.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import rigid as rb
 from .errors import InputError, SimulationError
 from .integrator import (
     DEFAULT_SAFETY,
@@ -60,14 +61,24 @@ class Simulation:
         self.dt = check_dt(model, dt, safety)
         self.log = log or (lambda _msg: None)
         self.check_every = int(check_every)
-        self.state = State.at_rest(model.n, model.dim)
+        friction = any(r.contact.friction > 0 for r in model.rigid)
+        self.state = State.at_rest(model.n, model.dim, len(model.rigid), friction)
+        rb.init_state(model, self.state)
         self.forces = ForceEvaluator(model)
         self.free = (~constrained_mask(model)).astype(float)
         c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
         self.log(model.describe())
-        self.log(
-            f"time step: c_P = {c_p:.1f} m/s, stable dt = {safety:g} * dx / c_P = {self.dt:.4g} s"
-        )
+        if model.rigid:
+            w_c = float(np.sqrt(rb.contact_omega2(model)))
+            self.log(
+                f"time step: c_P = {c_p:.1f} m/s, rigid contact omega_c = {w_c:.4g} 1/s, stable "
+                f"dt = {safety:g} * 2 / sqrt((2 c_P / dx)^2 + omega_c^2) = {self.dt:.4g} s"
+            )
+        else:
+            self.log(
+                f"time step: c_P = {c_p:.1f} m/s, stable dt = {safety:g} * dx / c_P = {self.dt:.4g} s"
+            )
+        rb.impose(model, self.state, 0.0, 0.0)
         impose_kinematics(model, self.state, 0.0)
         self.forces(self.state)
         self._good = self.state.copy()
@@ -110,9 +121,23 @@ class Simulation:
                 f"displacement or velocity at t = {s.t:.6g} s (step {s.step}); likely cause: "
                 "the time step is too large for the stiffness, or a contact overlap too deep"
             )
+        if m.rigid and not (np.all(np.isfinite(s.rb_x)) and np.all(np.isfinite(s.rb_v))):
+            b = int(np.flatnonzero(~np.all(np.isfinite(s.rb_x + s.rb_v), axis=1))[0])
+            self._fail(
+                f"rigid body {m.rigid[b].name!r} has a non-finite position or velocity at "
+                f"t = {s.t:.6g} s (step {s.step}); likely cause: the time step is too large for "
+                "the contact stiffness, or the body was driven too deep into the particles"
+            )
         speed = np.sqrt(np.sum(s.v * s.v, axis=1))
         i = int(np.argmax(speed))
-        if self.dt > stable_time_step(m, MAX_COURANT, speed[i]):
+        rigid_speed = float(np.max(np.linalg.norm(s.rb_v, axis=1))) if m.rigid else 0.0
+        if self.dt > stable_time_step(m, MAX_COURANT, max(speed[i], rigid_speed)):
+            if rigid_speed > speed[i]:
+                self._fail(
+                    f"a rigid body moves at {rigid_speed:.4g} m/s at t = {s.t:.6g} s: the "
+                    f"Courant condition (dt <= {MAX_COURANT} of the stable step at that speed) "
+                    "is violated; slow the prescribed motion or lower the time step"
+                )
             self._fail(
                 f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
                 f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
@@ -125,17 +150,27 @@ class Simulation:
         raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
 
     # -- quasi-static -----------------------------------------------------------------------
-    def solve_static(self, tol: float = 1e-8, max_iter: int = 200_000) -> StaticInfo:
+    def solve_static(
+        self,
+        tol: float = 1e-8,
+        max_iter: int = 200_000,
+        rigid_displacement: dict[str, Sequence[float]] | None = None,
+    ) -> StaticInfo:
         """Dynamic relaxation to equilibrium under the final values of all conditions.
 
+        Rigid bodies are held at their final prescribed displacement, or at
+        ``rigid_displacement[name]`` [m] from their reference position if given (e.g. a disk
+        held at an indentation; solving again with another value continues from the current
+        state). Free rigid bodies are refused (they need a dynamic run).
         Stops when ||f_free|| <= tol * ||f_load||, f_load being the forces on the prescribed
-        components (reactions) plus the applied loads. Returns the iterations used.
+        components (reactions), the applied loads and the rigid contact forces. Returns the
+        iterations used.
         """
         if not (0 < tol < 1):
             raise InputError("tol", tol, "a relative tolerance in (0, 1)")
         start = time.perf_counter()
         s, free = self.state, self.free
-        relax = Relaxation(self.model, s, self.forces, self.dt, free)
+        relax = Relaxation(self.model, s, self.forces, self.dt, free, rigid_displacement)
         res = self._residual()
         it = 0
         while res > tol and it < max_iter:
@@ -159,6 +194,8 @@ class Simulation:
     def _residual(self) -> float:
         f = self.state.force
         load = np.sqrt(np.sum((f * (1 - self.free)) ** 2)) + np.sqrt(np.sum(self.state.f_ext**2))
+        if self.model.rigid:
+            load += np.sqrt(np.sum(self.state.f_rigid**2))
         free_norm = np.sqrt(np.sum((f * self.free) ** 2))
         if load == 0.0:
             return 0.0 if free_norm == 0.0 else np.inf

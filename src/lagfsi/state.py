@@ -4,6 +4,13 @@ u (N, dim) displacement from the reference position [m] (current position x = X 
 u keeps tiny strains exact in float64), v (N, dim) velocity [m/s], t time [s], step count.
 The work arrays (deformation gradient, stresses, forces) are recomputed from u each step and
 are kept here so that output and results can read the last evaluation.
+
+Rigid bodies (B of them, :mod:`lagfsi.rigid`): pose rb_x (B, dim) [m] and rb_Q (B, dim, dim),
+velocity rb_v (B, dim) [m/s] and angular velocity rb_w (B, 3) [rad/s] (2-D: z only), the
+contact force the particles exert on each body rb_force (B, dim) [N] (its reaction) and its
+torque about the reference point rb_torque (B, 3) [N m]; the rigid contact force on each
+particle f_rigid (N, dim) [N]; friction springs rb_slip (B, N or 0, dim) [m] and the poses and
+positions of the last contact evaluation (rb_x_last, rb_Q_last, x_last) that friction needs.
 """
 
 from __future__ import annotations
@@ -34,11 +41,27 @@ class State:
         default_factory=lambda: np.zeros((0, 0))
     )  # (N, dim) loads + body force [N]
     a: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (N, dim) acceleration [m/s^2]
+    f_rigid: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (N, dim) [N]
+    rb_x: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (B, dim) [m]
+    rb_Q: Array = field(default_factory=lambda: np.zeros((0, 0, 0)))  # (B, dim, dim)
+    rb_v: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (B, dim) [m/s]
+    rb_w: Array = field(default_factory=lambda: np.zeros((0, 3)))  # (B, 3) [rad/s]
+    rb_force: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (B, dim) [N]
+    rb_torque: Array = field(default_factory=lambda: np.zeros((0, 3)))  # (B, 3) [N m]
+    rb_slip: Array = field(default_factory=lambda: np.zeros((0, 0, 0)))  # (B, N|0, dim) [m]
+    rb_x_last: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (B, dim) [m]
+    rb_Q_last: Array = field(default_factory=lambda: np.zeros((0, 0, 0)))  # (B, dim, dim)
+    x_last: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (N|0, dim) [m]
 
     @classmethod
-    def at_rest(cls, n: int, dim: int) -> State:
+    def at_rest(cls, n: int, dim: int, n_rigid: int = 0, friction: bool = False) -> State:
+        """A state at rest; ``n_rigid`` rigid bodies; ``friction``: keep friction springs."""
         z = np.zeros((n, dim))
         zz = np.zeros((n, dim, dim))
+        b = np.zeros((n_rigid, dim))
+        q = np.tile(np.eye(dim), (n_rigid, 1, 1))
+        w = np.zeros((n_rigid, 3))
+        nf = n if friction else 0
         return cls(
             u=z.copy(),
             v=z.copy(),
@@ -49,6 +72,17 @@ class State:
             f_contact=z.copy(),
             f_ext=z.copy(),
             a=z.copy(),
+            f_rigid=z.copy(),
+            rb_x=b.copy(),
+            rb_Q=q.copy(),
+            rb_v=b.copy(),
+            rb_w=w.copy(),
+            rb_force=b.copy(),
+            rb_torque=w.copy(),
+            rb_slip=np.zeros((n_rigid, nf, dim)),
+            rb_x_last=b.copy(),
+            rb_Q_last=q.copy(),
+            x_last=np.zeros((nf, dim)),
         )
 
     def positions(self, X: Array) -> Array:
@@ -58,6 +92,8 @@ class State:
     @property
     def force(self) -> Array:
         """Total force on each particle [N], (N, dim)."""
+        if self.f_rigid.shape == self.f_int.shape:
+            return self.f_int + self.f_contact + self.f_rigid + self.f_ext
         return self.f_int + self.f_contact + self.f_ext
 
     def copy(self) -> State:
