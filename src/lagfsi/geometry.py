@@ -16,6 +16,8 @@ import numpy as np
 from .errors import InputError, check_positive
 
 Array = np.ndarray
+#: The largest lattice a body may be cut from (2e8 cells: 4.8 GB of 3-D float64 coordinates).
+MAX_LATTICE_CELLS = 2e8
 
 
 @dataclass(frozen=True)
@@ -170,7 +172,15 @@ def fill(shape, dx: float) -> Array:
     """
     dx = check_positive("dx", dx)
     lo, hi = shape.bounds()
-    counts = np.maximum(np.round((hi - lo) / dx).astype(int), 1)
+    cells = np.maximum(np.round((hi - lo) / dx), 1)
+    if np.prod(cells) > MAX_LATTICE_CELLS:
+        raise InputError(
+            "body.shape",
+            shape,
+            f"a shape spanning at most {MAX_LATTICE_CELLS:.0e} lattice "
+            f"cells of dx = {dx} m (this one spans {np.prod(cells):.3g})",
+        )
+    counts = cells.astype(int)
     axes = [lo[k] + (np.arange(counts[k]) + 0.5) * dx for k in range(lo.size)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, lo.size)
     points = grid[shape.contains(grid)]

@@ -253,7 +253,9 @@ def _csr_periodic(x, coords, shape, periodic, period, order, start, radius):
     indices = np.empty(offsets[n], np.int32)
     for i in nb.prange(n):
         lo = offsets[i]
-        _visit_periodic(i, x, coords, shape, periodic, period, order, start, r2max, indices, False, lo)
+        _visit_periodic(
+            i, x, coords, shape, periodic, period, order, start, r2max, indices, False, lo
+        )
         for a in range(lo + 1, offsets[i + 1]):
             v = indices[a]
             b = a - 1
@@ -264,9 +266,7 @@ def _csr_periodic(x, coords, shape, periodic, period, order, start, radius):
     return offsets, indices
 
 
-def neighbor_csr_periodic(
-    x: Array, radius: float, lower, period
-) -> tuple[Array, Array]:
+def neighbor_csr_periodic(x: Array, radius: float, lower, period) -> tuple[Array, Array]:
     """:func:`neighbor_csr` in a box that is periodic along some axes.
 
     ``lower`` (dim,) [m]: the box's lower corner; ``period`` (dim,) [m]: the box length along

@@ -8,6 +8,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from .bar import compression, shear, tension
+from .fluid import dambreak, hydrostatic, poiseuille
 from .patch import patch
 from .report import CaseResult, format_table
 
@@ -16,6 +17,9 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "compression": compression,
     "shear": shear,
     "patch": patch,
+    "hydrostatic": hydrostatic,
+    "dambreak": dambreak,
+    "poiseuille": poiseuille,
 }
 
 __all__ = ["CASES", "CaseResult", "format_table", "run_case"]

@@ -1,0 +1,429 @@
+"""Running an SPH fluid: the neighbour list, the rates, one time step, the run loop.
+
+:func:`fluid_rates` evaluates every rate from a state (the piece the FSI step reuses);
+:func:`fluid_step` orders one time step; :class:`FluidSimulation` runs steps with the
+time-step control and the blow-up and leak checks, rolling back to the last good state on
+failure. The model, state and builder are in :mod:`lagfsi.fluid_model` (re-exported here).
+
+Particle order: fluid particles first (re-sorted by cell at every neighbour-list rebuild;
+``state.ids`` keeps each one's original number), then the wall particles. SI units.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numba as nb
+import numpy as np
+
+from .errors import InputError, SimulationError
+from .fluid import (
+    DIFFUSION_KINDS,
+    density_gradient,
+    density_summation,
+    eos_fill,
+    fluid_rates_kernel,
+    volumes,
+)
+from .fluid_model import FluidBuilder, FluidModel, FluidState
+from .neighbors import neighbor_csr, neighbor_csr_periodic
+from .walls import adami_wall_state, find_leaks, lj_wall_forces
+
+Array = np.ndarray
+
+__all__ = [
+    "FluidBuilder",
+    "FluidModel",
+    "FluidSimulation",
+    "FluidState",
+    "VerletList",
+    "check_leaks",
+    "fluid_rates",
+    "fluid_step",
+    "time_step_limits",
+]
+
+# ---------------------------------------------------------------------------------------------
+# Neighbours: a Verlet list with a skin, re-sorting the fluid by cell, checking for leaks
+
+
+class VerletList:
+    """CSR neighbour list of all particles within 2h + skin, rebuilt when a fluid particle has
+    moved more than skin/2 since the last build. At each rebuild the fluid positions are
+    wrapped into the periodic box, the fluid rows re-sorted by cell (memory locality), and the
+    fluid checked for leaks (a particle moves less than skin/2 < a wall's thickness between
+    checks, so none can cross a wall unseen)."""
+
+    def __init__(self, model: FluidModel) -> None:
+        self.model = model
+        self.skin = model.options.skin * model.h
+        self.radius = 2.0 * model.h + self.skin
+        self.offsets = np.zeros(1, np.int64)
+        self.indices = np.zeros(0, np.int32)
+        self.x_built: Array | None = None
+        self.rebuilds = 0
+
+    def needs_rebuild(self, state: FluidState) -> bool:
+        if self.x_built is None or self.skin == 0.0:
+            return True
+        d = state.x[: self.model.n_fluid] - self.x_built
+        return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
+
+    def update(self, state: FluidState, force: bool = False) -> bool:
+        """Rebuild if needed (or ``force``); raises SimulationError on a leak. True if rebuilt."""
+        if not force and not self.needs_rebuild(state):
+            return False
+        m = self.model
+        nf = m.n_fluid
+        per = m.period > 0
+        if np.any(per):
+            xf = state.x[:nf]
+            xf[:, per] = m.lower[per] + np.mod(xf[:, per] - m.lower[per], m.period[per])
+        check_leaks(m, state)
+        state.permute_fluid(_cell_order(state.x[:nf], state.x, self.radius))
+        if np.any(per):
+            self.offsets, self.indices = neighbor_csr_periodic(
+                state.x, self.radius, m.lower, m.period
+            )
+        else:
+            self.offsets, self.indices = neighbor_csr(state.x, self.radius)
+        self.x_built = state.x[:nf].copy()
+        self.rebuilds += 1
+        return True
+
+
+def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
+    """Stable order of the fluid rows by the linear id of their cell (the same grid as
+    :func:`~lagfsi.neighbors.neighbor_csr`), so that neighbour rows come out nearly sorted."""
+    lo = x_all.min(axis=0)
+    c = np.floor((xf - lo) / cell).astype(np.int64)
+    span = np.floor((x_all.max(axis=0) - lo) / cell).astype(np.int64) + 1
+    key = c[:, 0]
+    for a in range(1, xf.shape[1]):
+        key = key * span[a] + c[:, a]
+    return np.argsort(key, kind="stable")
+
+
+def check_leaks(model: FluidModel, state: FluidState) -> None:
+    """Raise SimulationError naming where and when if a fluid particle is more than dx/2 inside a
+    wall (see :func:`~lagfsi.walls.find_leaks`)."""
+    if not model.wall_shapes:
+        return
+    idx, which = find_leaks(state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
+    if idx.size:
+        i = int(idx[0])
+        raise SimulationError(
+            f"{idx.size} fluid particle(s) crossed a wall: particle {int(state.ids[i])} is at "
+            f"{state.x[i].tolist()} m, more than dx/2 inside wall {model.wall_names[which[0]]!r} at "
+            f"t = {state.t:.6g} s (step {state.step}); likely cause: the wall is too weak for "
+            "the impact (LJ strength D, wall layers) or the time step too large"
+        )
+
+
+# ---------------------------------------------------------------------------------------------
+# Rates, time step, one step
+
+
+def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None:
+    """Every rate at the state's positions, velocities and densities (fluid rows), in order:
+
+    1. density by summation (if chosen);  2. EOS pressure of the fluid;
+    3. Adami walls: wall pressure, density and viscous velocity from the fluid;
+    4. renormalised density gradient (Antuono delta-SPH);
+    5. continuity + delta-SPH and momentum (pressure, viscosity, gravity);
+    6. Lennard-Jones wall force (if chosen).
+    Writes state.a, state.drho, state.p, the wall rows of state.rho and state.p, state.vt_wall.
+    The neighbour list must be valid for state.x (``nlist.update``).
+    """
+    m, o, f = model, model.options, model.fluid
+    nf = m.n_fluid
+    off, ind = nlist.offsets, nlist.indices
+    kind = o.kernel_kind
+    rho0, K, gamma, p_b, eos_kind = f.eos_params
+    continuity = o.density == "continuity"
+    if not continuity:
+        density_summation(
+            nf, state.x, m.mass, off, ind, m.period, kind, m.h, m.walls_in_sph, state.rho
+        )
+    eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, o.clamp_pressure)
+    if m.walls_in_sph and m.n_wall:
+        adami_wall_state(
+            nf, state.x, state.v, state.rho, state.p, off, ind, m.period, kind, m.h, m.gravity,
+            m.wall_a, o.wall_viscosity == "no_slip", rho0, K, gamma, p_b, eos_kind, state.vt_wall,
+        )  # fmt: skip
+    volumes(m.mass, state.rho, state.p, state.work_vol, state.work_prho2)
+    antuono = continuity and o.delta > 0 and DIFFUSION_KINDS[o.diffusion] == 0
+    if antuono:
+        density_gradient(
+            nf, state.x, state.rho, state.work_vol, off, ind, m.period, kind, m.h, state.grad_rho
+        )
+    fluid_rates_kernel(
+        nf, state.x, state.v, state.vt_wall, state.rho, state.work_prho2, state.work_vol, m.mass,
+        off, ind, m.period,
+        kind, m.h, f.c0, o.alpha if o.artificial else 0.0, f.nu if o.laminar else 0.0,
+        o.delta if continuity else 0.0, DIFFUSION_KINDS[o.diffusion], state.grad_rho,
+        m.walls_in_sph, o.wall_viscosity == "no_slip", continuity, m.gravity, state.a, state.drho,
+    )  # fmt: skip
+    if not m.walls_in_sph and m.n_wall:
+        lj_wall_forces(nf, state.x, off, ind, m.period, m.lj_D, m.lj_r0, state.a)
+
+
+@nb.njit(cache=True)
+def _extremes(v, a, rho, nf):
+    """(max |v|^2, max |a|^2, argmax |a|^2, max rho) over the fluid rows."""
+    v2 = 0.0
+    a2 = 0.0
+    ia = 0
+    rmax = 0.0
+    for i in range(nf):
+        s = 0.0
+        t = 0.0
+        for d in range(v.shape[1]):
+            s += v[i, d] * v[i, d]
+            t += a[i, d] * a[i, d]
+        v2 = max(v2, s)
+        if t > a2:
+            a2 = t
+            ia = i
+        rmax = max(rmax, rho[i])
+    return v2, a2, ia, rmax
+
+
+def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:
+    """The WCSPH step limits [s] at the current state (validation.md §9):
+
+    acoustic cfl h / (c_max + |v|max), viscous 0.125 h^2 / nu (laminar only),
+    force 0.25 sqrt(h / |a|max); ``dt`` their minimum.
+    """
+    m, o, f = model, model.options, model.fluid
+    v2, a2, _, rmax = _extremes(state.v, state.a, state.rho, m.n_fluid)
+    c = f.sound_speed(max(rmax, f.rho0))
+    acoustic = o.cfl * m.h / (c + math.sqrt(v2))
+    viscous = 0.125 * m.h * m.h / f.nu if (o.laminar and f.nu > 0) else math.inf
+    force = 0.25 * math.sqrt(m.h / math.sqrt(a2)) if a2 > 0 else math.inf
+    return {"acoustic": acoustic, "viscous": viscous, "force": force,
+            "dt": min(acoustic, viscous, force)}  # fmt: skip
+
+
+@nb.njit(cache=True)
+def _kick_drift(nf, x, v, rho, a, drho, dt):
+    """v += dt/2 a, rho += dt/2 drho, x += dt v (fluid rows)."""
+    for i in range(nf):
+        for d in range(x.shape[1]):
+            v[i, d] += 0.5 * dt * a[i, d]
+            x[i, d] += dt * v[i, d]
+        rho[i] += 0.5 * dt * drho[i]
+
+
+@nb.njit(cache=True)
+def _predict(nf, v, rho, a, drho, dt, v_save, rho_save):
+    """Keep the half-step v, rho; predict v^{n+1} = v + dt/2 a, rho^{n+1} = rho + dt/2 drho."""
+    for i in range(nf):
+        for d in range(v.shape[1]):
+            v_save[i, d] = v[i, d]
+            v[i, d] += 0.5 * dt * a[i, d]
+        rho_save[i] = rho[i]
+        rho[i] += 0.5 * dt * drho[i]
+
+
+@nb.njit(cache=True)
+def _correct(nf, v, rho, a, drho, dt, v_save, rho_save):
+    for i in range(nf):
+        for d in range(v.shape[1]):
+            v[i, d] = v_save[i, d] + 0.5 * dt * a[i, d]
+        rho[i] = rho_save[i] + 0.5 * dt * drho[i]
+
+
+def fluid_step(
+    model: FluidModel, state: FluidState, nlist: VerletList, dt: float, damping: float = 0.0
+) -> None:
+    """One step of size ``dt`` [s]: kick-drift-kick with one rate evaluation, in this order:
+
+    1. half kick  v += dt/2 a,  rho += dt/2 drho      (rates of the last evaluation)
+    2. drift      x += dt v                            (fluid only; walls are fixed)
+    3. neighbours rebuilt if a particle moved skin/2 (wrap, re-sort, leak check)
+    4. predict    v~ = v + dt/2 a,  rho~ = rho + dt/2 drho   (values at t + dt)
+    5. rates      a, drho = fluid_rates(x^{n+1}, v~, rho~); a -= damping v~
+    6. half kick  v = v_half + dt/2 a,  rho = rho_half + dt/2 drho;  p = EOS(rho)
+
+    The velocity is the modified velocity Verlet of Groot & Warren 1997 (J. Chem. Phys.
+    107:4423) with lambda = 1, the density its trapezoidal analogue: one evaluation per step,
+    like PySPH's predictor-corrector; for undamped sound waves it is not exactly symplectic
+    (amplitude growth O((omega dt)^4) per step), which the delta-SPH and viscous terms damp.
+    ``damping`` [1/s] is an optional artificial drag for settling runs.
+    """
+    nf = model.n_fluid
+    _kick_drift(nf, state.x, state.v, state.rho, state.a, state.drho, dt)
+    state.t += dt
+    state.step += 1
+    state.dt = dt
+    nlist.update(state)
+    _predict(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho)
+    fluid_rates(model, state, nlist)
+    if damping > 0.0:
+        state.a -= damping * state.v[:nf]
+    _correct(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho)
+    rho0, K, gamma, p_b, eos_kind = model.fluid.eos_params
+    eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, model.options.clamp_pressure)
+
+
+# ---------------------------------------------------------------------------------------------
+# The run loop
+
+
+class FluidSimulation:
+    """A fluid model and its evolving state.
+
+    ``dt`` [s]: a fixed step (refused above the limits at the start); default adaptive, the
+    minimum of the acoustic, viscous and force limits, re-evaluated every step.
+    ``log``: where progress lines go (print; None for silence). Every ``check_every`` steps
+    the state is checked (finite values, positive density, Mach number below 1) and kept as
+    the last good state; a failed check or a leak raises SimulationError and rolls back.
+    """
+
+    #: Mach number at which the weakly-compressible model is taken to have broken down.
+    MAX_MACH = 1.0
+    #: An adaptive step this much below the first one means the run is collapsing.
+    MIN_DT_RATIO = 1e-4
+
+    def __init__(
+        self,
+        model: FluidModel,
+        dt: float | None = None,
+        log: Callable[[str], None] | None = print,
+        check_every: int = 20,
+    ) -> None:
+        self.model = model
+        self.log = log or (lambda _msg: None)
+        self.check_every = int(check_every)
+        self.state = FluidState.initial(model)
+        self.nlist = VerletList(model)
+        try:
+            self.nlist.update(self.state, force=True)
+        except SimulationError as exc:
+            raise InputError("fluid", "initial state", f"no fluid inside walls ({exc})") from exc
+        fluid_rates(model, self.state, self.nlist)
+        lim = time_step_limits(model, self.state)
+        self.dt0 = lim["dt"]
+        if dt is not None:
+            if not (isinstance(dt, (int, float)) and np.isfinite(dt) and dt > 0):
+                raise InputError("dt", dt, "a time step > 0 s")
+            if dt > lim["dt"]:
+                raise InputError("dt", dt, f"a time step <= the stable step {lim['dt']:.4g} s")
+            self.dt0 = float(dt)
+        self.fixed_dt = dt
+        self.log(model.describe())
+        self.log(
+            "time step: acoustic {acoustic:.4g} s, viscous {viscous:.4g} s, force {force:.4g} s"
+            " -> dt = {dt:.4g} s".format(**lim)
+            + (" (adaptive)" if dt is None else f"; fixed dt = {self.dt0:.4g} s")
+        )
+        self._good = self.state.copy()
+
+    def step_size(self) -> float:
+        """The next step [s]: the fixed one, or the current minimum of the limits."""
+        if self.fixed_dt is not None:
+            return self.dt0
+        dt = time_step_limits(self.model, self.state)["dt"]
+        if dt < self.MIN_DT_RATIO * self.dt0:
+            _, a2, ia, _ = _extremes(self.state.v, self.state.a, self.state.rho, self.model.n_fluid)
+            self._fail(
+                f"the time step collapsed to {dt:.3g} s (from {self.dt0:.3g} s) at t = "
+                f"{self.state.t:.6g} s: particle {int(self.state.ids[ia])} at "
+                f"{self.state.x[ia].tolist()} has |a| = {math.sqrt(a2):.3g} m/s^2; the run has "
+                "most likely gone unstable"
+            )
+        return dt
+
+    def run(
+        self,
+        t_end: float | None = None,
+        steps: int | None = None,
+        damping: float = 0.0,
+        callback: Callable[[FluidSimulation], None] | None = None,
+        every: int = 1,
+    ) -> FluidState:
+        """Advance to time ``t_end`` [s] (the last step lands on it) or by ``steps`` steps;
+        ``damping`` [1/s] an artificial drag for settling; ``callback(sim)`` every ``every``."""
+        if (steps is None) == (t_end is None):
+            raise InputError("run", (t_end, steps), "exactly one of t_end or steps")
+        if steps is not None and (int(steps) != steps or steps < 0):
+            raise InputError("steps", steps, "a number of steps >= 0")
+        if t_end is not None and not (np.isfinite(t_end) and t_end >= self.state.t):
+            raise InputError("t_end", t_end, f"a time >= the current t = {self.state.t:g} s")
+        damping = float(damping)
+        if not (np.isfinite(damping) and damping >= 0):
+            raise InputError("damping", damping, "a drag rate >= 0 (1/s)")
+        k = 0
+        while True:
+            if steps is not None and k >= steps:
+                break
+            if t_end is not None and self.state.t >= t_end * (1 - 1e-12):
+                break
+            dt = self.step_size()
+            if t_end is not None:
+                dt = min(dt, t_end - self.state.t)
+            try:
+                fluid_step(self.model, self.state, self.nlist, dt, damping)
+            except SimulationError as exc:
+                self._fail(str(exc))
+            k += 1
+            if k % self.check_every == 0:
+                self._check()
+            if callback is not None and k % every == 0:
+                callback(self)
+        try:
+            check_leaks(self.model, self.state)
+        except SimulationError as exc:
+            self._fail(str(exc))
+        self._check()
+        return self.state
+
+    def _check(self) -> None:
+        s, m = self.state, self.model
+        nf = m.n_fluid
+        ok = np.all(np.isfinite(s.x[:nf]), axis=1) & np.all(np.isfinite(s.v[:nf]), axis=1)
+        ok &= np.isfinite(s.rho[:nf]) & (s.rho[:nf] > 0)
+        if not ok.all():
+            i = int(np.flatnonzero(~ok)[0])
+            self._fail(
+                f"fluid particle {int(s.ids[i])} has a non-finite or non-positive state "
+                f"(x = {s.x[i].tolist()}, rho = {s.rho[i]:.4g}) at t = {s.t:.6g} s (step "
+                f"{s.step}); likely cause: the time step is too large or the flow too violent "
+                "for c0"
+            )
+        speed = np.sqrt(np.einsum("ij,ij->i", s.v[:nf], s.v[:nf]))
+        i = int(np.argmax(speed)) if nf else 0
+        if nf and speed[i] > self.MAX_MACH * m.fluid.c0:
+            self._fail(
+                f"fluid particle {int(s.ids[i])} at {s.x[i].tolist()} moves at {speed[i]:.4g} m/s "
+                f"> c0 = {m.fluid.c0:.4g} m/s at t = {s.t:.6g} s: the weakly-compressible model "
+                "has broken down (c0 too small for the flow, or the run is unstable)"
+            )
+        self._good = s.copy()
+
+    def _fail(self, message: str) -> None:
+        self.state = self._good.copy()
+        try:
+            self.nlist.update(self.state, force=True)
+        except SimulationError:
+            pass  # the good state is kept as it is; the message below says what went wrong
+        raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
+
+    # -- results ----------------------------------------------------------------------------
+    def kinetic_energy(self) -> float:
+        """Total kinetic energy of the fluid [J] (per metre of depth in 2-D)."""
+        nf = self.model.n_fluid
+        v = self.state.v[:nf]
+        return float(0.5 * np.sum(self.model.mass[:nf] * np.einsum("ij,ij->i", v, v)))
+
+    def fluid_mass(self) -> float:
+        """Total fluid mass [kg] (per metre of depth in 2-D)."""
+        return float(np.sum(self.model.mass[: self.model.n_fluid]))
+
+    def fields(self) -> dict[str, Array]:
+        """Per fluid particle, in the builder's order: x, v, rho, p; and wall_p (n_wall,) [Pa]."""
+        out = self.state.fluid_fields()
+        out["wall_p"] = self.state.p[self.model.n_fluid :].copy()
+        return out

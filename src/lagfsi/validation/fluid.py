@@ -1,0 +1,521 @@
+"""The WCSPH water cases: hydrostatic tank, dam break, Poiseuille flow (validation.md §7).
+
+References, computed here:
+
+- **Hydrostatic tank**: a column of height H0 at rest under gravity g. For the linear EOS
+  (density rho = rho0 (1 + p/K)) dp/dy = -rho g integrates to the exact compressible answer
+  p(y) = K [(1 + rho0 g H0 / K) exp(-rho0 g y / K) - 1], whose free surface sits at
+  H' = (K / (rho0 g)) ln(1 + rho0 g H0 / K) (mass conservation); to first order in
+  rho0 g H0 / K it is the textbook p = rho0 g (H0 - y), reported alongside.
+- **Dam break**: Martin & Moyce 1952 (Phil. Trans. R. Soc. A 244:312, Part IV, column
+  a = 2.25 in, height 2a): surge-front Z = z/a against T = t sqrt(2 g / a), the data below.
+- **Poiseuille flow**: Morris, Fox & Zhu 1997 (J. Comput. Phys. 136:214, eq. 25), plates at
+  y = 0 and L, driven from rest by a body force F:
+  u(y, t) = F/(2 nu) y (L - y)
+            - sum_n 4 F L^2 / (nu pi^3 (2n+1)^3) sin((2n+1) pi y / L) exp(-(2n+1)^2 pi^2 nu t / L^2).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..fluid import Fluid, FluidOptions
+from ..fluid_sim import FluidBuilder, FluidSimulation
+from ..geometry import Box
+from ..neighbors import neighbor_csr
+from ..walls import find_leaks
+from .report import CaseResult
+
+G = 9.81  # m/s^2
+RHO0 = 1000.0  # kg/m^3
+
+#: Martin & Moyce 1952, surge front of a collapsing column (validation.md §7).
+MARTIN_MOYCE_T = np.array(
+    [0.832, 1.219, 1.997, 2.547, 3.345, 4.034, 4.418, 5.091, 5.685, 6.306, 6.822]
+)
+MARTIN_MOYCE_Z = np.array(
+    [1.217, 1.474, 2.292, 2.995, 4.134, 4.944, 5.881, 6.980, 7.945, 8.966, 9.986]
+)
+
+#: Morris, Fox & Zhu 1997: plate gap, viscosity, body force; the reference times.
+POISEUILLE_L = 1e-3  # m
+POISEUILLE_NU = 1e-6  # m^2/s
+POISEUILLE_F = 2e-4  # m/s^2
+POISEUILLE_TIMES = (0.0225, 0.045, 0.1125, 0.225)  # s
+
+
+# ---------------------------------------------------------------------------------------------
+# Reference solutions
+
+
+def hydrostatic_pressure(y, H0: float, K: float, rho0: float = RHO0, g: float = G):
+    """Exact pressure [Pa] at height y [m] in a column of initial height H0 [m] (linear EOS)."""
+    return K * ((1.0 + rho0 * g * H0 / K) * np.exp(-rho0 * g * np.asarray(y, float) / K) - 1.0)
+
+
+def hydrostatic_height(H0: float, K: float, rho0: float = RHO0, g: float = G) -> float:
+    """Free-surface height [m] of the compressed column (mass conservation)."""
+    return K / (rho0 * g) * math.log1p(rho0 * g * H0 / K)
+
+
+def poiseuille_velocity(y, t: float, L=POISEUILLE_L, nu=POISEUILLE_NU, F=POISEUILLE_F, terms=200):
+    """Start-up Poiseuille velocity u(y, t) [m/s] (Morris et al. 1997 eq. 25)."""
+    y = np.asarray(y, float)
+    u = F / (2 * nu) * y * (L - y)
+    for n in range(terms):
+        k = 2 * n + 1
+        u -= (
+            4 * F * L**2 / (nu * math.pi**3 * k**3)
+            * np.sin(k * math.pi * y / L)
+            * math.exp(-(k**2) * math.pi**2 * nu * t / L**2)
+        )  # fmt: skip
+    return u
+
+
+# ---------------------------------------------------------------------------------------------
+# Hydrostatic tank
+
+
+def hydrostatic_run(
+    n: int = 40,
+    wall: str = "adami",
+    height: float = 0.1,
+    settle_transits: float = 20.0,
+    free_transits: float = 40.0,
+    options: FluidOptions | None = None,
+) -> dict:
+    """Settle a square column (n x n particles, ``height`` [m]) from rest at uniform density.
+
+    Artificial sound speed c0 = 10 sqrt(2 g H); a drag equal to the first acoustic mode's
+    angular frequency pi c0 / (2 H) for ``settle_transits`` acoustic transits H / c0, then
+    ``free_transits`` without it. Returns the measured quantities.
+    """
+    H = height
+    dx = H / n
+    c0 = 10.0 * math.sqrt(2 * G * H)
+    fluid = Fluid(rho0=RHO0, c0=c0, name="water (artificial c0)")
+    b = FluidBuilder(2, dx, fluid, gravity=(0.0, -G))
+    b.add_fluid(Box((0.0, 0.0), (H, H)))
+    b.add_tank((0.0, 0.0), (H, 1.25 * H))
+    opts = options or FluidOptions(wall=wall)
+    model = b.build(opts)
+    sim = FluidSimulation(model, log=None)
+    m0 = sim.fluid_mass()
+    transit = H / c0
+    ke: list[tuple[float, float]] = []
+
+    def record(s: FluidSimulation) -> None:
+        ke.append((s.state.t, s.kinetic_energy()))
+
+    t0 = time.perf_counter()
+    sim.run(t_end=settle_transits * transit, damping=math.pi * c0 / (2 * H), callback=record)
+    ke_release = sim.kinetic_energy()
+    sim.run(t_end=(settle_transits + free_transits) * transit, callback=record)
+    wall_s = time.perf_counter() - t0
+    f = sim.fields()
+    y = f["x"][:, 1]
+    below = y < H - 2 * model.h
+    p_ref = hydrostatic_pressure(y, H, fluid.K)
+    p_lin = RHO0 * G * (H - y)
+
+    def l2(ref):
+        return float(np.sqrt(np.sum((f["p"][below] - ref[below]) ** 2) / np.sum(ref[below] ** 2)))
+
+    ke_arr = np.array(ke)
+    free = ke_arr[:, 0] > settle_transits * transit
+    leaks, _ = find_leaks(f["x"], model.wall_shapes, 0.5 * model.dx)
+    return {
+        "model": model,
+        "steps": sim.state.step,
+        "wall_s": wall_s,
+        "p_L2": l2(p_ref),
+        "p_L2_linear": l2(p_lin),
+        "mass": sim.fluid_mass(),
+        "mass0": m0,
+        "leaks": int(leaks.size),
+        "ke_peak": float(ke_arr[:, 1].max()),
+        "ke_release": ke_release,
+        "ke_free_max": float(ke_arr[free, 1].max()),
+        "ke_end": float(ke_arr[-1, 1]),
+        "surface": float(y.max() + 0.5 * dx),
+        "surface_ref": hydrostatic_height(H, fluid.K),
+        "c0": c0,
+        "dx": dx,
+        "profile": (y, f["p"]),
+    }
+
+
+def hydrostatic(
+    n: int = 40, walls: tuple[str, ...] = ("adami", "lennard_jones"), out_dir: str | None = None
+) -> CaseResult:
+    """The tank at rest, with each wall type (validation.md §7); with ``out_dir`` a plot of the
+    particle pressures against the reference (hydrostatic_pressure.png)."""
+    t0 = time.perf_counter()
+    res = CaseResult("hydrostatic")
+    res.parameters = {"n": n, "height_m": 0.1, "g": G, "rho0": RHO0, "walls": list(walls)}
+    profiles = {}
+    for wall in walls:
+        try:
+            r = hydrostatic_run(n, wall)
+        except SimulationError as exc:
+            res.add(f"{wall}.p_L2", math.nan, 0.0, 0.01, f"run failed: {exc}")
+            continue
+        profiles[wall] = r["profile"]
+        res.parameters[wall] = {
+            "options": vars(r["model"].options),
+            "c0": r["c0"],
+            "dx": r["dx"],
+            "steps": r["steps"],
+            "run_s": r["wall_s"],
+        }
+        res.add(
+            f"{wall}.p_L2",
+            r["p_L2"],
+            0.0,
+            0.01,
+            "L2 error of p against the exact compressible hydrostatic pressure, below the top 2h",
+        )
+        res.add(
+            f"{wall}.p_L2_vs_rho0_g_(H-y)",
+            r["p_L2_linear"],
+            0.0,
+            None,
+            "the same against the incompressible rho0 g (H - y)",
+        )
+        res.add(f"{wall}.mass", r["mass"], r["mass0"], 1e-12, "fluid mass at the end vs start")
+        res.add(
+            f"{wall}.leaks",
+            r["leaks"],
+            0.0,
+            0.0,
+            "fluid particles more than dx/2 inside a wall at the end",
+        )
+        res.add(
+            f"{wall}.ke_end_over_peak",
+            r["ke_end"] / r["ke_peak"],
+            0.0,
+            0.05,
+            f"kinetic energy at the end / its peak during settling ({r['ke_peak']:.3g} J/m)",
+        )
+        res.add(
+            f"{wall}.ke_free_max_over_peak",
+            r["ke_free_max"] / r["ke_peak"],
+            0.0,
+            None,
+            "largest kinetic energy after the drag is released / the settling peak: the "
+            "particles leave their Cartesian lattice",
+        )
+        res.add(
+            f"{wall}.surface_height",
+            r["surface"],
+            r["surface_ref"],
+            None,
+            "top particle + dx/2 vs the compressed column's free surface",
+        )
+    if out_dir is not None and profiles:
+        plt = _pyplot()
+        fig, axes = plt.subplots(1, len(profiles), figsize=(4.5 * len(profiles), 4.0), sharey=True)
+        axes = np.atleast_1d(axes)
+        H = res.parameters["height_m"]
+        yy = np.linspace(0, H, 50)
+        for k, (ax, (wall, (y, p))) in enumerate(zip(axes, profiles.items(), strict=True)):
+            ax.plot(p, y, ".", ms=3, color=f"C{k}", label="particles")
+            ax.plot(RHO0 * G * (H - yy), yy, "k-", lw=1, label="rho0 g (H - y)")
+            ax.set_xlabel("p [Pa]")
+            ax.set_title(f"{wall} walls, {n} x {n} particles", fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0].set_ylabel("y [m]")
+        res.figures.append(_save(fig, os.path.join(out_dir, "hydrostatic_pressure.png")))
+    res.wall_time_s = time.perf_counter() - t0
+    return res
+
+
+# ---------------------------------------------------------------------------------------------
+# Dam break
+
+
+def surge_front(x: np.ndarray, h: float) -> float:
+    """Largest x [m] among fluid particles with at least one fluid neighbour within 2h."""
+    off, _ = neighbor_csr(x, 2.0 * h)
+    connected = np.diff(off) > 0
+    return float(x[connected, 0].max())
+
+
+def dambreak_run(
+    a: float = 0.1,
+    n: int = 50,
+    T_end: float = 7.0,
+    tank_length: float = 12.0,
+    options: FluidOptions | None = None,
+    log=None,
+) -> dict:
+    """Collapse an a x 2a column (n x 2n particles) at the left of a tank ``tank_length`` a long.
+
+    c0 = 10 sqrt(2 g 2a); hydrostatic initial pressure. Z = (front + dx/2) / a at the data's T
+    up to ``T_end``, and a curve every 10 steps for the plot.
+    """
+    dx = a / n
+    c0 = 10.0 * math.sqrt(2 * G * 2 * a)
+    fluid = Fluid(rho0=RHO0, c0=c0, name="water (artificial c0)")
+    b = FluidBuilder(2, dx, fluid, gravity=(0.0, -G))
+    b.add_fluid(Box((0.0, 0.0), (a, 2 * a)), pressure=lambda X: RHO0 * G * (2 * a - X[:, 1]))
+    b.add_tank((0.0, 0.0), (tank_length * a, 3 * a))
+    model = b.build(options or FluidOptions())
+    sim = FluidSimulation(model, log=log)
+    t_scale = math.sqrt(a / (2 * G))  # t = T t_scale
+
+    def Z() -> float:
+        return (surge_front(sim.state.x[: model.n_fluid], model.h) + 0.5 * dx) / a
+
+    curve = [(0.0, Z())]
+
+    def record(s: FluidSimulation) -> None:
+        curve.append((s.state.t / t_scale, Z()))
+
+    t0 = time.perf_counter()
+    z_at = []
+    for T in MARTIN_MOYCE_T[MARTIN_MOYCE_T <= T_end]:
+        sim.run(t_end=T * t_scale, callback=record, every=10)
+        z_at.append(Z())
+    if sim.state.t < T_end * t_scale:
+        sim.run(t_end=T_end * t_scale, callback=record, every=10)
+    wall_s = time.perf_counter() - t0
+    leaks, _ = find_leaks(sim.state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
+    return {
+        "model": model,
+        "Z": np.array(z_at),
+        "curve": np.array(curve),
+        "steps": sim.state.step,
+        "wall_s": wall_s,
+        "leaks": int(leaks.size),
+        "mass": sim.fluid_mass(),
+        "c0": c0,
+        "dx": dx,
+    }
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: str) -> str:
+    fig.axes[0].grid(alpha=0.3)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=120)
+    _pyplot().close(fig)
+    return path
+
+
+def plot_dambreak(curve: np.ndarray, Z: np.ndarray, path: str, title: str) -> str:
+    """Model Z(T) against Martin & Moyce's points, as a PNG at ``path``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4.0))
+    ax.plot(curve[:, 0], curve[:, 1], "-", label="lagfsi WCSPH")
+    ax.plot(MARTIN_MOYCE_T, MARTIN_MOYCE_Z, "o", mfc="none", label="Martin & Moyce 1952")
+    ax.plot(MARTIN_MOYCE_T[: Z.size], Z, "x", color="C0", label="model at the data's T")
+    ax.set_xlabel("T = t sqrt(2g/a)")
+    ax.set_ylabel("Z = z/a")
+    ax.set_title(title, fontsize=9)
+    ax.legend()
+    return _save(fig, path)
+
+
+def dambreak(
+    a: float = 0.1,
+    n: int = 50,
+    T_end: float = 7.0,
+    out_dir: str | None = None,
+    options: FluidOptions | None = None,
+) -> CaseResult:
+    """Martin & Moyce's collapsing column; with ``out_dir`` the plot of Z(T) against the data
+    goes there as dambreak_surge_front.png (``lagfsi validate dambreak --report DIR``)."""
+    t0 = time.perf_counter()
+    res = CaseResult("dambreak")
+    tank = 12.0 if T_end > 3.2 else 4.0
+    r = dambreak_run(a, n, T_end, tank, options)
+    m = r["model"]
+    res.parameters = {
+        "a_m": a,
+        "column_particles": [n, 2 * n],
+        "dx": r["dx"],
+        "tank_length_a": tank,
+        "c0": r["c0"],
+        "options": vars(m.options),
+        "steps": r["steps"],
+        "run_s": r["wall_s"],
+    }
+    k = r["Z"].size
+    rel = (r["Z"] - MARTIN_MOYCE_Z[:k]) / MARTIN_MOYCE_Z[:k]
+    early = MARTIN_MOYCE_T[:k] <= 3.0
+    res.add(
+        "Z_rms_T<=3",
+        float(np.sqrt(np.mean(rel[early] ** 2))),
+        0.0,
+        0.05,
+        "RMS relative error of the surge front against Martin & Moyce for T <= 3",
+    )
+    res.add(
+        "Z_rms_all",
+        float(np.sqrt(np.mean(rel**2))),
+        0.0,
+        None,
+        f"the same over the {k} data points up to T = {MARTIN_MOYCE_T[k - 1]}",
+    )
+    # the experiment's gate took time to lift: the best constant delay of the model, as info
+    Tc, Zc = r["curve"][:, 0], r["curve"][:, 1]
+    shifts = np.linspace(0.0, 1.0, 201)
+    rms = [
+        np.sqrt(np.mean((np.interp(MARTIN_MOYCE_T[:k] - d, Tc, Zc) / MARTIN_MOYCE_Z[:k] - 1) ** 2))
+        for d in shifts
+    ]
+    best = int(np.argmin(rms))
+    res.add(
+        "Z_rms_all_delayed",
+        float(rms[best]),
+        0.0,
+        None,
+        f"the same after delaying the model by the best constant dT = {shifts[best]:.3f} "
+        "(the gate's lifting time is not modelled); not a target",
+    )
+    late = MARTIN_MOYCE_T[:k] >= 4.0
+    if late.sum() >= 3:
+        slope = np.polyfit(MARTIN_MOYCE_T[:k][late], r["Z"][late], 1)[0]
+        slope_ref = np.polyfit(MARTIN_MOYCE_T[:k][late], MARTIN_MOYCE_Z[:k][late], 1)[0]
+        res.add("front_speed_T>=4", slope, slope_ref, None, "dZ/dT fitted over T >= 4")
+    for T, z, zref in zip(MARTIN_MOYCE_T[:k], r["Z"], MARTIN_MOYCE_Z[:k], strict=True):
+        res.add(f"Z(T={T})", z, zref, None, "surge front z/a vs Martin & Moyce")
+    res.add(
+        "leaks", r["leaks"], 0.0, 0.0, "fluid particles more than dx/2 inside a wall at the end"
+    )
+    if out_dir is not None:
+        title = f"dam break a = {a} m, {n} x {2 * n} particles, c0 = {r['c0']:.3g} m/s"
+        path = os.path.join(out_dir, "dambreak_surge_front.png")
+        res.figures.append(plot_dambreak(r["curve"], r["Z"], path, title))
+    res.wall_time_s = time.perf_counter() - t0
+    return res
+
+
+# ---------------------------------------------------------------------------------------------
+# Poiseuille flow
+
+
+def poiseuille_run(n: int = 40, t_end: float = 1.0, options: FluidOptions | None = None) -> dict:
+    """Start-up plane Poiseuille flow, n particles across the gap, periodic in x.
+
+    Sound speed as Morris et al. (1997, §5) choose it for a 1 % density variation:
+    c0^2 = max(U^2, nu U / L, F L) / 0.01 with U the steady peak velocity.
+    """
+    L, nu, F = POISEUILLE_L, POISEUILLE_NU, POISEUILLE_F
+    dx = L / n
+    u_max = F * L * L / (8 * nu)
+    c0 = math.sqrt(max(u_max**2, nu * u_max / L, F * L) / 0.01)
+    fluid = Fluid(rho0=RHO0, c0=c0, nu=nu, name="water (Morris c0)")
+    opts = options or FluidOptions(viscosity="laminar", wall_viscosity="no_slip")
+    # the periodic length holds at least 3 search radii (neighbor_csr_periodic)
+    nx = max(n // 2, int(math.ceil(3 * (2 * opts.h_dx * (1 + 0.5 * opts.skin)) + 1)))
+    Lx = nx * dx
+    b = FluidBuilder(2, dx, fluid, gravity=(F, 0.0))
+    b.set_periodic(0, 0.0, Lx)
+    b.add_fluid(Box((0.0, 0.0), (Lx, L)))
+    b.add_tank((0.0, 0.0), (Lx, L), top=True)
+    model = b.build(opts)
+    sim = FluidSimulation(model, log=None)
+    t0 = time.perf_counter()
+    centre, profiles = [], []
+    for t in POISEUILLE_TIMES:
+        sim.run(t_end=t)
+        f = sim.fields()
+        y, u = f["x"][:, 1], f["v"][:, 0]
+        profiles.append((t, y, u))
+        mid = np.abs(y - 0.5 * L) < dx
+        centre.append(
+            (float(u[mid].mean() / u_max), float(poiseuille_velocity(y[mid], t).mean() / u_max))
+        )
+    sim.run(t_end=t_end)
+    f = sim.fields()
+    y, u = f["x"][:, 1], f["v"][:, 0]
+    u_ref = poiseuille_velocity(y, t_end)
+    profiles.append((t_end, y, u))
+    leaks, _ = find_leaks(f["x"], model.wall_shapes, 0.5 * model.dx)
+    return {
+        "model": model,
+        "centre": centre,
+        "profile_L2": float(np.sqrt(np.sum((u - u_ref) ** 2) / np.sum(u_ref**2))),
+        "u_max": float(u.max()),
+        "u_max_ref": u_max,
+        "v_max": float(np.abs(f["v"][:, 1]).max()),
+        "steps": sim.state.step,
+        "wall_s": time.perf_counter() - t0,
+        "leaks": int(leaks.size),
+        "c0": c0,
+        "dx": dx,
+        "Lx": Lx,
+        "profiles": profiles,
+    }
+
+
+def poiseuille(n: int = 40, t_end: float = 1.0, out_dir: str | None = None) -> CaseResult:
+    """Morris, Fox & Zhu's start-up Poiseuille flow (validation.md §7); with ``out_dir`` a
+    plot of the particle velocities against the series (poiseuille_profiles.png)."""
+    t0 = time.perf_counter()
+    res = CaseResult("poiseuille")
+    r = poiseuille_run(n, t_end)
+    res.parameters = {
+        "L": POISEUILLE_L,
+        "nu": POISEUILLE_NU,
+        "F": POISEUILLE_F,
+        "n_across": n,
+        "dx": r["dx"],
+        "Lx": r["Lx"],
+        "c0": r["c0"],
+        "t_end": t_end,
+        "options": vars(r["model"].options),
+        "steps": r["steps"],
+        "run_s": r["wall_s"],
+    }
+    for t, (model_c, ref_c) in zip(POISEUILLE_TIMES, r["centre"], strict=True):
+        res.add(
+            f"u_centre/u_max(t={t})",
+            model_c,
+            ref_c,
+            0.02,
+            "mean u of the two central particle rows / u_max, against the series at the same y",
+        )
+    res.add(
+        f"profile_L2(t={t_end})",
+        r["profile_L2"],
+        0.0,
+        0.01,
+        "L2 error of u over all fluid particles against the series (steady by then)",
+    )
+    res.add("u_max", r["u_max"], r["u_max_ref"], None, "largest particle u vs F L^2 / (8 nu)")
+    res.add(
+        "leaks", r["leaks"], 0.0, 0.0, "fluid particles more than dx/2 inside a wall at the end"
+    )
+    if out_dir is not None:
+        plt = _pyplot()
+        fig, ax = plt.subplots(figsize=(5.5, 4.0))
+        L = POISEUILLE_L
+        yy = np.linspace(0, L, 101)
+        for k, (t, y, u) in enumerate(r["profiles"]):
+            ax.plot(y / L, u / r["u_max_ref"], ".", ms=3, color=f"C{k}", label=f"t = {t} s")
+            ax.plot(yy / L, poiseuille_velocity(yy, t) / r["u_max_ref"], "-", lw=1, color=f"C{k}")
+        ax.set_xlabel("y / L")
+        ax.set_ylabel("u / u_max")
+        ax.set_title(f"Poiseuille start-up, {n} particles across (lines: series)", fontsize=9)
+        ax.legend(fontsize=8)
+        res.figures.append(_save(fig, os.path.join(out_dir, "poiseuille_profiles.png")))
+    res.wall_time_s = time.perf_counter() - t0
+    return res

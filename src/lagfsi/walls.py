@@ -1,0 +1,186 @@
+"""Walls for the SPH fluid: Adami wall particles, the paper's Lennard-Jones wall, leak detection.
+
+**Adami, Hu & Adams 2012** (J. Comput. Phys. 231:7057, eqs. 22-28): fixed wall particles w,
+several layers deep (as deep as the kernel support), take part in the fluid's SPH sums with a
+pressure extrapolated from the fluid particles f around them,
+
+    p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f (x_w - x_f) W_wf ] / sum_f W_wf,
+
+a density from the inverse EOS, rho_w = rho(p_w), and, for no slip, the velocity
+v~_w = 2 v_w - sum_f v_f W_wf / sum_f W_wf in the viscous terms (free slip omits them).
+A wall particle with no fluid neighbour gets p_w = p_background and v~_w = v_w.
+
+**Lennard-Jones wall** (seed eq. 7; Monaghan 1994, J. Comput. Phys. 110:399): wall particles
+are not SPH particles; a fluid particle i closer than r0 to a wall particle w is pushed off it
+with the acceleration
+
+    a_i = D [ (r0/r)^12 - (r0/r)^4 ] x_iw / r^2,    r = |x_iw| < r0   (0 beyond r0),
+
+D [m^2/s^2] "proportional to the velocity squared" (default c0^2), r0 the wall spacing.
+
+**Leaks**: a fluid particle deeper than dx/2 inside the material of the walls (past the first
+layer of wall particles) has crossed the wall. :func:`find_leaks` lists them; the simulation
+stops on the first one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .fluid import eos_density, periods, row_point, separation
+from .kernels import kernel_w
+
+Array = np.ndarray
+
+LJ_M = 12  # the paper's exponents (eq. 7)
+LJ_N = 4
+
+
+@nb.njit(parallel=True, cache=True)
+def adami_wall_state(
+    nf,
+    x,
+    v,
+    rho,
+    p,
+    offsets,
+    indices,
+    period,
+    kind,
+    h,
+    gravity,
+    wall_acc,
+    no_slip,
+    rho0,
+    K,
+    gamma,
+    p_b,
+    eos_kind,
+    vt_wall,
+):
+    """Fill the wall rows (index >= nf) of ``p`` [Pa] and ``rho`` [kg/m^3], and ``vt_wall``
+    (N - nf, dim) [m/s], from the fluid around each wall particle (module docstring).
+
+    ``v`` wall rows hold the walls' own velocities, ``wall_acc`` (N - nf, dim) their
+    accelerations [m/s^2]; ``gravity`` (dim,) the body-force acceleration.
+    """
+    n, dim = x.shape
+    r2max = 4.0 * h * h
+    p0, p1, p2 = periods(period, dim)
+    for w in nb.prange(n - nf):
+        i = nf + w
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        sw = 0.0
+        sp = 0.0
+        s0 = s1 = s2 = 0.0
+        q0 = q1 = q2 = 0.0
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            if j >= nf:
+                break  # sorted rows: the rest are walls
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= r2max:
+                continue
+            wk = kernel_w(kind, math.sqrt(r2), h, dim)
+            sw += wk
+            sp += p[j] * wk
+            rw = rho[j] * wk
+            s0 += rw * d0
+            s1 += rw * d1
+            s2 += rw * d2
+            q0 += v[j, 0] * wk
+            q1 += v[j, 1] * wk
+            if dim == 3:
+                q2 += v[j, 2] * wk
+        if sw > 0.0:
+            ga = (gravity[0] - wall_acc[w, 0]) * s0 + (gravity[1] - wall_acc[w, 1]) * s1
+            if dim == 3:
+                ga += (gravity[2] - wall_acc[w, 2]) * s2
+            pw = (sp + ga) / sw
+            q0 /= sw
+            q1 /= sw
+            q2 /= sw
+        else:
+            pw = p_b
+            q0 = v[i, 0]
+            q1 = v[i, 1]
+            q2 = v[i, 2] if dim == 3 else 0.0
+        p[i] = pw
+        rho[i] = eos_density(pw, rho0, K, gamma, p_b, eos_kind)
+        if no_slip:
+            vt_wall[w, 0] = 2.0 * v[i, 0] - q0
+            vt_wall[w, 1] = 2.0 * v[i, 1] - q1
+            if dim == 3:
+                vt_wall[w, 2] = 2.0 * v[i, 2] - q2
+        else:
+            for a in range(dim):
+                vt_wall[w, a] = v[i, a]
+
+
+@nb.njit(cache=True, inline="always")
+def lj_factor(r2: float, r0: float, D: float) -> float:
+    """D [(r0/r)^12 - (r0/r)^4] / r^2 [1/s^2]: times x_iw gives eq. 7's acceleration."""
+    if r2 >= r0 * r0 or r2 == 0.0:
+        return 0.0
+    q2 = r0 * r0 / r2
+    q4 = q2 * q2
+    return D * (q4 * q4 * q4 - q4) / r2
+
+
+@nb.njit(parallel=True, cache=True)
+def lj_wall_forces(nf, x, offsets, indices, period, D, r0, dvdt):
+    """Add the Lennard-Jones wall acceleration (module docstring) to ``dvdt`` (nf, dim) [m/s^2].
+
+    Rows are sorted ascending, so the wall neighbours (index >= nf) are read from the row's end.
+    """
+    dim = x.shape[1]
+    p0, p1, p2 = periods(period, dim)
+    for i in nb.prange(nf):
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        a0 = a1 = a2 = 0.0
+        for k in range(offsets[i + 1] - 1, offsets[i] - 1, -1):
+            j = indices[k]
+            if j < nf:
+                break
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            fac = lj_factor(d0 * d0 + d1 * d1 + d2 * d2, r0, D)
+            a0 += fac * d0
+            a1 += fac * d1
+            a2 += fac * d2
+        dvdt[i, 0] += a0
+        dvdt[i, 1] += a1
+        if dim == 3:
+            dvdt[i, 2] += a2
+
+
+def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array, Array]:
+    """Fluid particles that have crossed into a wall: (particle indices (k,), shape index (k,)).
+
+    ``x_fluid`` (n, dim) [m]; ``shapes`` the walls' geometry shapes (``contains``). A particle
+    counts when it, and the 2 dim points ``depth`` [m] away from it along each axis, all lie in
+    the walls' material (the union of the shapes): it is at least ``depth`` past a wall face.
+    With ``depth`` = dx/2 that is past the first layer of wall-particle centres, where no
+    fluid particle sits in a sound run (an impact may push one closer to a face than dx/2).
+    """
+    n, dim = x_fluid.shape
+    hits = np.full(n, -1, np.int64)
+    for s, shape in enumerate(shapes):
+        inside = shape.contains(x_fluid) & (hits < 0)
+        hits[inside] = s
+    idx = np.flatnonzero(hits >= 0)
+    if depth > 0.0 and idx.size:
+        deep = np.ones(idx.size, bool)
+        for a in range(dim):
+            for sign in (-1.0, 1.0):
+                probe = x_fluid[idx].copy()
+                probe[:, a] += sign * depth
+                in_any = np.zeros(idx.size, bool)
+                for shape in shapes:
+                    in_any |= shape.contains(probe)
+                deep &= in_any
+        idx = idx[deep]
+    return idx, hits[idx]
