@@ -10,6 +10,13 @@ The public API in one import::
     sim.solve_static()
 """
 
+import os as _os
+
+# Numba's OpenMP threads spin while waiting by default; on a machine where another process
+# holds the second core that makes every parallel loop 5-10x slower. Sleeping waits cost
+# little here. Set OMP_WAIT_POLICY yourself (before importing lagfsi) to override.
+_os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 from .boundary import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
 from .errors import InputError, SimulationError
 from .geometry import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
