@@ -44,6 +44,7 @@ class _Strict(BaseModel):
 
 # -- simulation settings ----------------------------------------------------------------------
 class SimulationSpec(_Strict):
+    physics: Literal["solid", "fluid"] = "solid"  # "fluid": lagfsi.case_fluid
     dim: Literal[2, 3]
     plane: Literal["strain", "stress"] = "strain"
     thickness: PosFloat = 1.0
@@ -268,8 +269,15 @@ class Case:
         self.text = text
         self.name = name
 
+    physics = "solid"
+
     @classmethod
     def from_dict(cls, data: dict[str, Any], folder: str | pathlib.Path = ".") -> Case:
+        sim = data.get("simulation") if isinstance(data, dict) else None
+        if cls is Case and isinstance(sim, dict) and sim.get("physics") == "fluid":
+            from .case_fluid import FluidCase  # fluid schema: simulation.physics = "fluid"
+
+            return FluidCase.from_dict(data, folder)
         try:
             spec = CaseSpec.model_validate(data)
         except ValidationError as exc:

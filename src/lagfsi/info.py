@@ -17,6 +17,8 @@ STATE_VECTORS, STATE_TENSORS = 7, 3
 
 def describe_case(case: Case) -> str:
     """Particle counts, time step, run-time and memory estimates, and the chosen methods."""
+    if case.physics == "fluid":
+        return describe_fluid_case(case)
     model = case.build()
     s = case.spec.simulation
     d = model.dim
@@ -60,4 +62,50 @@ def describe_case(case: Case) -> str:
         f"output: VTK {'every ' + str(o.every) + ' steps' if o.every else 'final state'}"
         f"{', checkpoints every ' + str(o.checkpoint_every) + ' steps' if o.checkpoint_every else ''}"
     )
+    return "\n".join(lines)
+
+
+def describe_fluid_case(case) -> str:
+    """A fluid case: particle counts, the initial time-step limits, step count and memory
+    estimates, the methods. The rates of the initial state are evaluated once (for the force
+    limit), which compiles the fluid kernels on first use."""
+    from .fluid_sim import FluidSimulation, time_step_limits
+
+    model = case.build()
+    s, o = case.spec.simulation, case.spec.output
+    sim = FluidSimulation(model, dt=s.dt, log=None)
+    lim = time_step_limits(model, sim.state)
+    st = sim.state
+    state_bytes = sum(v.nbytes for v in vars(st).values() if isinstance(v, np.ndarray))
+    total = state_bytes + sim.nlist.indices.nbytes + sim.nlist.offsets.nbytes
+    lines = [f"case: {case.name}", model.describe()]
+    for k, name in enumerate(model.wall_names):
+        lines.append(f"  wall {name!r}: {int(np.sum(model.wall_of == k))} particles")
+    lines.append(
+        f"  gravity {model.gravity.tolist()} m/s^2, fluid mass {sim.fluid_mass():.6g} kg"
+        + (" per m of depth" if model.dim == 2 else "")
+    )
+    lines.append(
+        "time step limits: acoustic {acoustic:.4g} s, viscous {viscous:.4g} s, force {force:.4g} s"
+        " -> dt = {dt:.4g} s".format(**lim)
+        + (" (adaptive)" if s.dt is None else f"; fixed dt = {s.dt:.4g} s")
+    )
+    if s.steps is not None:
+        lines.append(f"run: {s.steps} steps")
+    else:
+        lines.append(
+            f"run: to t = {s.end_time:.6g} s, about {int(np.ceil(s.end_time / sim.dt0))} steps "
+            "at the initial dt (adaptive steps shrink as the flow speeds up)"
+        )
+    if s.damping > 0:
+        lines.append(f"settling drag {s.damping:g} 1/s until t = {s.damping_time:.6g} s")
+    lines.append(
+        f"estimated memory: {total / 2**20:.3g} MiB ({total / model.n:.0f} B per particle, "
+        f"neighbour list of {sim.nlist.indices.size} entries)"
+    )
+    cadence = (
+        f"every {o.every} steps" if o.every
+        else f"every {o.every_time:g} s" if o.every_time else "first and final state"
+    )  # fmt: skip
+    lines.append(f"output: VTK {cadence}" + (" (with wall particles)" if o.walls else ""))
     return "\n".join(lines)

@@ -5,6 +5,11 @@
 listed regions [N], probe displacements [m]), ``checkpoint.npz`` (on a cadence, on Ctrl-C and
 on a blow-up: the last good state), ``run.log`` and ``summary.json``. All files are replaced
 atomically.
+
+A fluid case (``physics = "fluid"``, :mod:`lagfsi.case_fluid`) runs a
+:class:`~lagfsi.fluid_sim.FluidSimulation` instead (:func:`run_fluid_case`): the same files
+but no checkpoints (``--restart`` is refused), frames by :func:`~lagfsi.io.vtk.write_fluid_frame`
+and a series of the fluid's kinetic energy, mass, peak speed, density and pressure.
 """
 
 from __future__ import annotations
@@ -110,6 +115,8 @@ def run_case(
     case: Case, out_dir: str, restart: str | None = None, quiet: bool = False
 ) -> dict[str, Any]:
     """Run ``case``, writing its outputs to ``out_dir``; returns the run summary."""
+    if case.physics == "fluid" and restart:
+        raise InputError("--restart", restart, "a solid case: fluid runs write no checkpoints yet")
     try:
         os.makedirs(out_dir, exist_ok=True)
         probe = os.path.join(out_dir, ".write-test")
@@ -120,6 +127,8 @@ def run_case(
         raise InputError(
             "output folder", out_dir, f"a folder that can be written ({exc.strerror})"
         ) from None
+    if case.physics == "fluid":
+        return run_fluid_case(case, out_dir, quiet)
     log = _logger(out_dir, quiet)
     spec = case.spec
     model = case.build()
@@ -218,3 +227,129 @@ def _finish(out_dir: str, summary: dict, sim: Simulation, series: _Series, t0: f
     write_text_atomic(
         os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=2, default=float)
     )
+
+
+# -- fluid cases ------------------------------------------------------------------------------
+class _FluidSeries:
+    """The fluid's global quantities at each frame, rewritten atomically as CSV: kinetic
+    energy [J] and mass [kg] (per metre of depth in 2-D), peak speed [m/s], density range
+    [kg/m^3], pressure range [Pa], the last step size [s]."""
+
+    header = [
+        "step", "time_s", "dt_s", "kinetic_energy_J", "fluid_mass_kg", "max_speed_m_s",
+        "min_density_kg_m3", "max_density_kg_m3", "min_pressure_Pa", "max_pressure_Pa",
+    ]  # fmt: skip
+
+    def __init__(self, path: str, sim) -> None:
+        self.path, self.sim = path, sim
+        self.rows: list[list[float]] = []
+
+    def record(self) -> None:
+        sim, st = self.sim, self.sim.state
+        nf = sim.model.n_fluid
+        v, rho, p = st.v[:nf], st.rho[:nf], st.p[:nf]
+        speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v), initial=0.0)))
+        self.rows.append(
+            [st.step, st.t, st.dt, sim.kinetic_energy(), sim.fluid_mass(), speed,
+             float(rho.min()), float(rho.max()), float(p.min()), float(p.max())]
+        )  # fmt: skip
+
+    write = _Series.write
+    last = _Series.last
+
+
+def run_fluid_case(case, out_dir: str, quiet: bool = False) -> dict[str, Any]:
+    """Run a fluid case (:class:`~lagfsi.case_fluid.FluidCase`) into ``out_dir`` (writable):
+    VTK frames on the ``[output]`` cadence (and the first and last state), series.csv,
+    run.log, summary.json. A drag ``damping`` [1/s] acts until ``damping_time`` [s] first."""
+    from functools import partial
+
+    from .fluid_sim import FluidSimulation, time_step_limits
+    from .io.vtk import write_fluid_frame
+
+    log = _logger(out_dir, quiet)
+    spec = case.spec
+    s, out = spec.simulation, spec.output
+    model = case.build()
+    sim = FluidSimulation(model, dt=s.dt, log=log.info)
+    series = _FluidSeries(os.path.join(out_dir, "series.csv"), sim)
+    writer = partial(write_fluid_frame, walls=out.walls)
+    vtk = VtkSeries(out_dir, writer=writer) if out.vtk else None
+    t0 = time.perf_counter()
+    summary: dict[str, Any] = {
+        "case": spec.model_dump(mode="json"),
+        "physics": "fluid",
+        "fluid_particles": model.n_fluid,
+        "wall_particles": model.n_wall,
+        "dt_limits_s": time_step_limits(model, sim.state),
+        "dt_s": sim.dt0,
+        "status": "running",
+    }
+    last_out = [-1]
+    next_time = [out.every_time]
+    last_log = [-1e9]
+
+    def output() -> None:
+        if last_out[0] == sim.state.step:
+            return
+        last_out[0] = sim.state.step
+        series.record()
+        series.write()
+        if vtk is not None:
+            vtk.add(model, sim.state)
+
+    def progress(force: bool = False) -> None:
+        now = time.perf_counter()
+        if not force and now - last_log[0] < PROGRESS_SECONDS:
+            return
+        last_log[0] = now
+        st, wall = sim.state, now - t0
+        if s.steps is not None:
+            goal, frac = f"{s.steps} steps", st.step / s.steps
+        else:
+            goal, frac = f"t = {s.end_time:.6g} s", st.t / s.end_time
+        eta = wall * (1 - frac) / frac if frac > 0 else float("nan")
+        log.info(
+            f"step {st.step}  t = {st.t:.6g} s (to {goal})  dt = {st.dt:.4g} s  "
+            f"wall {wall:.1f} s  ETA {eta:.1f} s"
+        )
+
+    def on_step(_sim) -> None:
+        st = sim.state
+        if out.every and st.step % out.every == 0:
+            output()
+        elif out.every_time and st.t >= next_time[0] * (1 - 1e-12):
+            output()
+            next_time[0] = (np.floor(st.t / out.every_time + 1e-9) + 1) * out.every_time
+        progress()
+
+    output()
+    previous = signal.getsignal(signal.SIGTERM)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill -TERM ends it cleanly
+    try:
+        if s.damping > 0:
+            sim.run(t_end=s.damping_time, damping=s.damping, callback=on_step)
+            log.info(f"drag of {s.damping:g} 1/s released at t = {sim.state.t:.6g} s")
+        if s.steps is not None:
+            sim.run(steps=max(s.steps - sim.state.step, 0), callback=on_step)
+        else:
+            sim.run(t_end=s.end_time, callback=on_step)
+    except KeyboardInterrupt:
+        summary["status"] = "interrupted"
+        log.info(f"interrupted at step {sim.state.step} (fluid runs write no checkpoint)")
+        _finish(out_dir, summary, sim, series, t0)
+        raise
+    except SimulationError as exc:
+        output()  # the simulation rolled back to its last good state: keep it
+        summary.update(status="failed", error=str(exc))
+        log.info(f"run stopped: {exc}; last good state written to the output series")
+        _finish(out_dir, summary, sim, series, t0)
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    output()
+    progress(force=True)
+    summary.update(status="finished", steps=sim.state.step, neighbour_rebuilds=sim.nlist.rebuilds)
+    _finish(out_dir, summary, sim, series, t0)
+    log.info(f"done: {summary['status']}, {summary['wall_time_s']:.2f} s; output in {out_dir}")
+    return summary

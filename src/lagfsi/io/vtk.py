@@ -3,11 +3,14 @@
 Written with meshio (binary XML VTU). Per-particle fields: displacement [m], velocity [m/s],
 force [N], stress (3x3, flattened row-major to 9 components) [Pa], von_mises [Pa], body id,
 and the reference position [m]. 2-D models are written with z = 0.
+Fluid frames (:func:`write_fluid_frame`): velocity [m/s], density [kg/m^3], pressure [Pa],
+kind (0 fluid, 1 wall), id (the fluid particle's builder number; the wall's index for walls).
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from xml.sax.saxutils import quoteattr
 
 import meshio
@@ -50,18 +53,42 @@ def write_frame(path: str, model: Model, state: State) -> None:
         mesh.write(tmp, file_format="vtu", binary=True)
 
 
-class VtkSeries:
-    """A time series of frames in ``folder`` with its ``name.pvd`` index."""
+def write_fluid_frame(path: str, model, state, walls: bool = True) -> None:
+    """Write a FluidModel's particles (fluid rows in builder order, then the wall rows if
+    ``walls``) and their fields to ``path`` (.vtu), atomically."""
+    f = state.fluid_fields()
+    nf, nw = model.n_fluid, (model.n_wall if walls else 0)
+    sl = slice(nf, nf + nw)
+    points = _pad3(np.concatenate([f["x"], state.x[sl]]))
+    fields = {
+        "velocity": _pad3(np.concatenate([f["v"], state.v[sl]])),
+        "density": np.concatenate([f["rho"], state.rho[sl]]),
+        "pressure": np.concatenate([f["p"], state.p[sl]]),
+        "kind": np.concatenate([np.zeros(nf, np.int32), np.ones(nw, np.int32)]),
+        "id": np.concatenate([np.arange(nf), model.wall_of[:nw]]).astype(np.int32),
+    }
+    cells = [("vertex", np.arange(nf + nw, dtype=np.int64).reshape(-1, 1))]
+    mesh = meshio.Mesh(points, cells, point_data=fields)
+    with atomic_path(path, suffix=".vtu") as tmp:
+        mesh.write(tmp, file_format="vtu", binary=True)
 
-    def __init__(self, folder: str, name: str = "particles") -> None:
+
+class VtkSeries:
+    """A time series of frames in ``folder`` with its ``name.pvd`` index; ``writer(path, model,
+    state)`` writes one frame (default :func:`write_frame`, the solid's)."""
+
+    def __init__(
+        self, folder: str, name: str = "particles", writer: Callable | None = None
+    ) -> None:
         self.folder = folder
         self.name = name
+        self.writer = writer or write_frame
         self.entries: list[tuple[float, str]] = []
         os.makedirs(folder, exist_ok=True)
 
     def add(self, model: Model, state: State) -> str:
         fname = f"{self.name}_{state.step:08d}.vtu"
-        write_frame(os.path.join(self.folder, fname), model, state)
+        self.writer(os.path.join(self.folder, fname), model, state)
         self.entries = [e for e in self.entries if e[1] != fname] + [(state.t, fname)]
         self._write_index()
         return fname

@@ -23,10 +23,10 @@ import time
 
 import numpy as np
 
+from ..case import Case, builtin_case_dict
 from ..errors import SimulationError
-from ..fluid import Fluid, FluidOptions
-from ..fluid_sim import FluidBuilder, FluidSimulation
-from ..geometry import Box
+from ..fluid import FluidOptions
+from ..fluid_sim import FluidSimulation
 from ..neighbors import neighbor_csr
 from ..walls import find_leaks
 from .report import CaseResult
@@ -98,12 +98,14 @@ def hydrostatic_run(
     H = height
     dx = H / n
     c0 = 10.0 * math.sqrt(2 * G * H)
-    fluid = Fluid(rho0=RHO0, c0=c0, name="water (artificial c0)")
-    b = FluidBuilder(2, dx, fluid, gravity=(0.0, -G))
-    b.add_fluid(Box((0.0, 0.0), (H, H)))
-    b.add_tank((0.0, 0.0), (H, 1.25 * H))
-    opts = options or FluidOptions(wall=wall)
-    model = b.build(opts)
+    d = builtin_case_dict("hydrostatic")  # cases/hydrostatic.toml with these changes
+    d["simulation"]["dx"] = dx
+    d["liquid"]["c0"] = c0
+    d["fluid_bodies"][0]["shape"].update(lower=[0.0, 0.0], upper=[H, H])
+    d["tank"].update(lower=[0.0, 0.0], upper=[H, 1.25 * H])
+    d["fluid"] = dict(vars(options)) if options is not None else {**d["fluid"], "wall": wall}
+    model = Case.from_dict(d).build()
+    fluid = model.fluid
     sim = FluidSimulation(model, log=None)
     m0 = sim.fluid_mass()
     transit = H / c0
@@ -262,11 +264,16 @@ def dambreak_run(
     """
     dx = a / n
     c0 = 10.0 * math.sqrt(2 * G * 2 * a)
-    fluid = Fluid(rho0=RHO0, c0=c0, name="water (artificial c0)")
-    b = FluidBuilder(2, dx, fluid, gravity=(0.0, -G))
-    b.add_fluid(Box((0.0, 0.0), (a, 2 * a)), pressure=lambda X: RHO0 * G * (2 * a - X[:, 1]))
-    b.add_tank((0.0, 0.0), (tank_length * a, 3 * a))
-    model = b.build(options or FluidOptions())
+    d = builtin_case_dict("dambreak")  # cases/dambreak.toml with these changes
+    d["simulation"]["dx"] = dx
+    d["liquid"]["c0"] = c0
+    body = d["fluid_bodies"][0]
+    body["shape"].update(lower=[0.0, 0.0], upper=[a, 2 * a])
+    body["hydrostatic_surface"] = 2 * a  # p = rho0 g (2a - y)
+    d["tank"].update(lower=[0.0, 0.0], upper=[tank_length * a, 3 * a])
+    if options is not None:
+        d["fluid"] = dict(vars(options))
+    model = Case.from_dict(d).build()
     sim = FluidSimulation(model, log=log)
     t_scale = math.sqrt(a / (2 * G))  # t = T t_scale
 
@@ -421,16 +428,19 @@ def poiseuille_run(n: int = 40, t_end: float = 1.0, options: FluidOptions | None
     dx = L / n
     u_max = F * L * L / (8 * nu)
     c0 = math.sqrt(max(u_max**2, nu * u_max / L, F * L) / 0.01)
-    fluid = Fluid(rho0=RHO0, c0=c0, nu=nu, name="water (Morris c0)")
-    opts = options or FluidOptions(viscosity="laminar", wall_viscosity="no_slip")
+    d = builtin_case_dict("poiseuille")  # cases/poiseuille.toml with these changes
+    if options is not None:
+        d["fluid"] = dict(vars(options))
+    opts = FluidOptions(**d["fluid"])
     # the periodic length holds at least 3 search radii (neighbor_csr_periodic)
     nx = max(n // 2, int(math.ceil(3 * (2 * opts.h_dx * (1 + 0.5 * opts.skin)) + 1)))
     Lx = nx * dx
-    b = FluidBuilder(2, dx, fluid, gravity=(F, 0.0))
-    b.set_periodic(0, 0.0, Lx)
-    b.add_fluid(Box((0.0, 0.0), (Lx, L)))
-    b.add_tank((0.0, 0.0), (Lx, L), top=True)
-    model = b.build(opts)
+    d["simulation"].update(dx=dx, gravity=[F, 0.0])
+    d["liquid"].update(c0=c0, nu=nu)
+    d["periodic"]["x"] = [0.0, Lx]
+    d["fluid_bodies"][0]["shape"].update(lower=[0.0, 0.0], upper=[Lx, L])
+    d["tank"].update(lower=[0.0, 0.0], upper=[Lx, L])
+    model = Case.from_dict(d).build()
     sim = FluidSimulation(model, log=None)
     t0 = time.perf_counter()
     centre, profiles = [], []
