@@ -1,13 +1,19 @@
-"""The README's Python example runs and prints what it says."""
+"""The README's Python examples run, and the first prints what it says."""
 
 import pathlib
 import re
 
+BLOCKS = re.findall(r"```python\n(.*?)```", (pathlib.Path(__file__).parents[1] / "README.md").read_text(), re.S)
 
-def test_readme_example_runs(capsys):
-    text = (pathlib.Path(__file__).parents[1] / "README.md").read_text()
-    code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
-    exec(compile(code, "README.md", "exec"), {})
+
+def test_readme_solid_example_runs(capsys):
+    exec(compile(BLOCKS[0], "README.md", "exec"), {})
     printed = capsys.readouterr().out.splitlines()
-    ratio = float(printed[-2])
-    assert abs(ratio - 1.0) < 1e-4
+    assert abs(float(printed[-2]) - 1.0) < 1e-4
+
+
+def test_readme_fluid_example_runs():
+    env: dict = {}
+    exec(compile(BLOCKS[1], "README.md", "exec"), env)
+    f = env["f"]
+    assert f["x"].shape[0] > 0 and (f["x"][:, 0].max() > 0.1)  # the column has started to spread
