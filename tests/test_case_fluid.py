@@ -5,6 +5,7 @@ the vtk library reads back, `lagfsi info` describes a fluid case."""
 import copy
 import json
 import math
+import signal
 import tomllib
 import xml.etree.ElementTree as ET
 
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from lagfsi import fluid_sim
 from lagfsi.case import CASES_DIR, Case, builtin_case_dict
 from lagfsi.case_fluid import FluidCase, MethodSpec
 from lagfsi.cli import main
@@ -19,6 +21,7 @@ from lagfsi.errors import InputError
 from lagfsi.fluid import Fluid, FluidOptions
 from lagfsi.fluid_sim import FluidBuilder, FluidSimulation
 from lagfsi.geometry import Box
+from lagfsi.io import fluid_checkpoint
 from lagfsi.runner import run_case
 
 from .test_runner import _read_vtu
@@ -111,7 +114,7 @@ def _edit(path, value):
         (("periodic", "z"), [0.0, 1.0], "case.periodic.z"),
         (("periodic", "x"), [1.0, 0.0], "case.periodic.x"),
         (("output", "every_time"), 0.1, "case.output"),  # with every below
-        (("output", "checkpoint_every"), 10, "case.output.checkpoint_every"),
+        (("output", "checkpoint_every"), -1, "case.output.checkpoint_every"),
     ],
 )  # fmt: skip
 def test_bad_input_names_the_field(path, value, field):
@@ -172,7 +175,7 @@ def test_run_writes_a_vtk_series_that_reads_back(tmp_path):
     assert "fluid + " in (tmp_path / "run.log").read_text()
 
 
-def test_cli_run_fluid_case_and_restart_is_refused(tmp_path):
+def test_cli_run_fluid_case_and_a_garbage_restart_is_a_clear_error(tmp_path):
     d = _dambreak_dict()
     d["simulation"].pop("end_time")
     d["simulation"]["steps"] = 5
@@ -187,7 +190,8 @@ def test_cli_run_fluid_case_and_restart_is_refused(tmp_path):
     fake = tmp_path / "checkpoint.npz"
     fake.write_bytes(b"")
     res = CliRunner().invoke(main, ["run", str(path), "--out", str(out), "--restart", str(fake)])
-    assert res.exit_code == 1 and "--restart" in res.output and "Traceback" not in res.output
+    assert res.exit_code == 1 and "restart" in res.output and "Traceback" not in res.output
+    assert "checkpoint file" in res.output
 
 
 def test_info_on_a_fluid_case():
@@ -228,3 +232,144 @@ def _toml(d) -> str:
     text = "\n".join(out) + "\n"
     assert tomllib.loads(text) == copy.deepcopy(d)
     return text
+
+
+# -- checkpoints and restarts -------------------------------------------------------------------
+def _ckpt_case(steps=None, end_time=None, checkpoint_every=0, damping=0.0, every=0):
+    """The coarse dam break (8 x 16 particles): by steps, or by end_time [s] with an optional
+    settling drag [1/s] until end_time / 3."""
+    d = _dambreak_dict()
+    d["simulation"].pop("end_time")
+    if steps is not None:
+        d["simulation"]["steps"] = steps
+    else:
+        d["simulation"]["end_time"] = end_time
+    if damping:
+        d["simulation"].update(damping=damping, damping_time=end_time / 3)
+    d["output"] = {"every": every, "vtk": every > 0, "checkpoint_every": checkpoint_every}
+    return Case.from_dict(d)
+
+
+def _final_state(folder, step):
+    """Fluid positions, velocities, densities, pressures of the frame at ``step``, in builder
+    order, read back with the vtk library."""
+    from vtk.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(str(folder / f"particles_{step:08d}.vtu"))
+    r.Update()
+    grid = r.GetOutput()
+    _, f = _read_vtu(folder / f"particles_{step:08d}.vtu")
+    fluid = f["kind"] == 0
+    x = vtk_to_numpy(grid.GetPoints().GetData())
+    return {"x": x[fluid], "v": f["velocity"][fluid], "rho": f["density"][fluid],
+            "p": f["pressure"][fluid]}  # fmt: skip
+
+
+def test_fluid_restart_is_bit_identical_to_an_uninterrupted_run(tmp_path):
+    n = 200  # the neighbour list is rebuilt (and the fluid re-sorted) before and after n/2
+    whole = run_case(_ckpt_case(n, checkpoint_every=n), str(tmp_path / "whole"), quiet=True)
+    half = run_case(_ckpt_case(n // 2, checkpoint_every=n // 2), str(tmp_path / "half"), quiet=True)
+    assert (
+        half["neighbour_rebuilds"] >= 2
+        and whole["neighbour_rebuilds"] > half["neighbour_rebuilds"] + 2
+    )
+    ck = tmp_path / "half" / "checkpoint.npz"
+    resumed = run_case(
+        _ckpt_case(n, checkpoint_every=n), str(tmp_path / "resumed"), restart=str(ck), quiet=True
+    )
+    assert resumed["restarted_from"]["step"] == n // 2 and resumed["steps"] == n
+    assert resumed["neighbour_rebuilds"] == whole["neighbour_rebuilds"]
+    a = fluid_checkpoint.load(str(tmp_path / "whole" / "checkpoint.npz"))
+    b = fluid_checkpoint.load(str(tmp_path / "resumed" / "checkpoint.npz"))
+    mid = fluid_checkpoint.load(str(ck))
+    assert int(a["scalar.step"]) == int(b["scalar.step"]) == n
+    assert not np.array_equal(mid["state.x"], a["state.x"])  # the second half did move it
+    for key in ("x", "v", "rho", "p", "a", "drho", "ids"):
+        assert np.array_equal(a[f"state.{key}"], b[f"state.{key}"]), key
+    assert a["scalar.t"] == b["scalar.t"] and a["scalar.dt"] == b["scalar.dt"]
+    # the last series rows (kinetic energy, peak speed, density and pressure ranges) agree too
+    last = [
+        (tmp_path / f / "series.csv").read_text().splitlines()[-1] for f in ("whole", "resumed")
+    ]
+    assert last[0] == last[1]
+
+
+@pytest.mark.parametrize(
+    "signum, at_step, phase", [(signal.SIGINT, 25, "drag"), (signal.SIGTERM, 90, "free")]
+)
+def test_fluid_ctrl_c_writes_a_checkpoint_that_resumes_exactly(
+    tmp_path, monkeypatch, signum, at_step, phase
+):
+    # adaptive dt, end_time, a settling drag until end_time / 3 (about 40 steps)
+    case = _ckpt_case(end_time=0.03, damping=5.0, every=1000)
+    whole = run_case(case, str(tmp_path / "whole"), quiet=True)
+    real_step = fluid_sim.fluid_step
+
+    def signalled(model, state, *a, **k):
+        if state.step + 1 == at_step:
+            signal.raise_signal(signum)  # arrives mid-step: the run stops after this step
+        return real_step(model, state, *a, **k)
+
+    monkeypatch.setattr(fluid_sim, "fluid_step", signalled)
+    out = tmp_path / "cut"
+    with pytest.raises(KeyboardInterrupt):
+        run_case(case, str(out), quiet=True)
+    monkeypatch.setattr(fluid_sim, "fluid_step", real_step)
+    assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    ck = fluid_checkpoint.load(str(out / "checkpoint.npz"))
+    assert int(ck["scalar.step"]) == at_step and str(ck["extra.phase"]) == phase
+    resumed = run_case(case, str(out), restart=str(out / "checkpoint.npz"), quiet=True)
+    assert resumed["steps"] == whole["steps"] > at_step
+    assert resumed["time_s"] == whole["time_s"]
+    a = _final_state(tmp_path / "whole", whole["steps"])
+    b = _final_state(out, whole["steps"])
+    for key in ("x", "v", "rho", "p"):
+        assert np.array_equal(a[key], b[key]), key
+
+
+def test_fluid_second_signal_stops_at_once_without_a_checkpoint(tmp_path, monkeypatch):
+    real_step = fluid_sim.fluid_step
+
+    def twice(model, state, *a, **k):
+        if state.step == 10:
+            signal.raise_signal(signal.SIGINT)
+            signal.raise_signal(signal.SIGINT)
+        return real_step(model, state, *a, **k)
+
+    monkeypatch.setattr(fluid_sim, "fluid_step", twice)
+    with pytest.raises(KeyboardInterrupt):
+        run_case(_ckpt_case(40), str(tmp_path), quiet=True)
+    assert not (tmp_path / "checkpoint.npz").exists()
+    assert "no checkpoint written" in (tmp_path / "run.log").read_text()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers restored
+
+
+def test_fluid_restart_from_a_wrong_file_is_a_clear_input_error(tmp_path):
+    from lagfsi.io import checkpoint
+    from lagfsi.simulation import Simulation
+
+    solid = tmp_path / "solid.npz"
+    checkpoint.save(str(solid), Simulation(Case.load(CASES_DIR / "shear.toml").build(), log=None))
+    garbage = tmp_path / "garbage.npz"
+    garbage.write_bytes(b"not a checkpoint")
+    other = tmp_path / "other"  # a fluid checkpoint of another case: dx = a / 6, not a / 8
+    d = _dambreak_dict(n=6)
+    d["simulation"].pop("end_time")
+    d["simulation"]["steps"] = 2
+    d["output"] = {"vtk": False, "checkpoint_every": 2}
+    run_case(Case.from_dict(d), str(other), quiet=True)
+    for path, words in [
+        (solid, "solid case's checkpoint"),
+        (garbage, "checkpoint file"),
+        (other / "checkpoint.npz", "a checkpoint of this case"),
+    ]:
+        with pytest.raises(InputError) as exc:
+            run_case(_ckpt_case(4), str(tmp_path / "run"), restart=str(path), quiet=True)
+        assert exc.value.field == "restart" and words in str(exc.value), path
+    # and the solid runner refuses a fluid checkpoint
+    with pytest.raises(InputError) as exc:
+        run_case(Case.load(CASES_DIR / "shear.toml"), str(tmp_path / "s"),
+                 restart=str(other / "checkpoint.npz"), quiet=True)  # fmt: skip
+    assert exc.value.field == "restart"

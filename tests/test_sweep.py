@@ -88,3 +88,11 @@ def test_cli_sweep(tmp_path):
     )
     assert res.exit_code == 0, res.output
     assert "2 runs, 0 failed" in res.output and (tmp_path / "results.json").exists()
+
+
+def test_dynamic_cases_run_in_worker_threads(tmp_path):
+    """A dynamic run installs its Ctrl-C handling only in the main thread; on a Dask worker
+    thread it must still run."""
+    rows = sweep(str(CASES_DIR / "cantilever.toml"), {"simulation.steps": [40, 80]}, out_dir=str(tmp_path),
+                 workers=2)
+    assert [r["status"] for r in rows] == ["finished", "finished"], rows

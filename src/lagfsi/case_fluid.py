@@ -19,7 +19,8 @@ Its tables (SI units throughout; see ``cases/hydrostatic.toml``, ``dambreak.toml
     [tank]          lower, upper [m], layers, top: walls around a box (FluidBuilder.add_tank)
     [periodic]      x, y, z = [lower, upper] [m]: periodic axes
     [output]        every (steps) or every_time [s] between VTK frames (0: initial and final
-                    only), vtk, walls (write the wall particles too)
+                    only), vtk, walls (write the wall particles too), checkpoint_every
+                    (steps between checkpoints; 0: only on Ctrl-C / SIGTERM / a blow-up)
 
 Unknown keys, wrong types and out-of-range values are refused with an
 :class:`~lagfsi.errors.InputError` naming the field (e.g. ``case.liquid.c0``). The Python API
@@ -132,6 +133,7 @@ class FluidOutputSpec(_Strict):
     every_time: NonNeg = 0.0  # s between VTK frames (the first step at or past each mark)
     vtk: bool = True
     walls: bool = True
+    checkpoint_every: Annotated[int, Field(ge=0)] = 0  # steps between checkpoints (0: none)
 
     @model_validator(mode="after")
     def _one_cadence(self) -> FluidOutputSpec:

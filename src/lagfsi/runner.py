@@ -7,9 +7,11 @@ on a blow-up: the last good state), ``run.log`` and ``summary.json``. All files 
 atomically.
 
 A fluid case (``physics = "fluid"``, :mod:`lagfsi.case_fluid`) runs a
-:class:`~lagfsi.fluid_sim.FluidSimulation` instead (:func:`run_fluid_case`): the same files
-but no checkpoints (``--restart`` is refused), frames by :func:`~lagfsi.io.vtk.write_fluid_frame`
-and a series of the fluid's kinetic energy, mass, peak speed, density and pressure.
+:class:`~lagfsi.fluid_sim.FluidSimulation` instead (:func:`run_fluid_case`): the same files,
+checkpoints by :mod:`lagfsi.io.fluid_checkpoint` (a Ctrl-C or SIGTERM takes effect at the end of
+the step in progress, so the checkpoint holds a whole step), frames by
+:func:`~lagfsi.io.vtk.write_fluid_frame` and a series of the fluid's kinetic energy, mass, peak
+speed, density and pressure.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import json
 import logging
 import os
 import signal
+import threading
 import time
 from typing import Any
 
@@ -115,8 +118,6 @@ def run_case(
     case: Case, out_dir: str, restart: str | None = None, quiet: bool = False
 ) -> dict[str, Any]:
     """Run ``case``, writing its outputs to ``out_dir``; returns the run summary."""
-    if case.physics == "fluid" and restart:
-        raise InputError("--restart", restart, "a solid case: fluid runs write no checkpoints yet")
     try:
         os.makedirs(out_dir, exist_ok=True)
         probe = os.path.join(out_dir, ".write-test")
@@ -128,7 +129,7 @@ def run_case(
             "output folder", out_dir, f"a folder that can be written ({exc.strerror})"
         ) from None
     if case.physics == "fluid":
-        return run_fluid_case(case, out_dir, quiet)
+        return run_fluid_case(case, out_dir, quiet, restart=restart)
     log = _logger(out_dir, quiet)
     spec = case.spec
     model = case.build()
@@ -192,20 +193,17 @@ def _run_dynamic(case, sim, series, vtk, ckpt, log, summary) -> None:
         _output(sim, series, vtk)
     # chunk at every output / checkpoint boundary; chunking does not change the dynamics
     marks = [k for k in (out.every, out.checkpoint_every) if k > 0]
-    previous = signal.getsignal(signal.SIGTERM)
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill -TERM checkpoints too
-    try:
+    # Ctrl-C / SIGTERM stop the run between two steps, so the checkpoint holds a whole step
+    with _Interrupts() as interrupts:
         while sim.state.step < total:
             step = sim.state.step
             nxt = min([total] + [(step // k + 1) * k for k in marks])
-            sim.run(steps=min(nxt - step, 1000))
+            sim.run(steps=min(nxt - step, 1000), callback=lambda _s: interrupts.check())
             progress.update(sim.state.step, sim.state.t)
             if out.every and sim.state.step % out.every == 0:
                 _output(sim, series, vtk)
             if out.checkpoint_every and sim.state.step % out.checkpoint_every == 0:
                 checkpoint.save(ckpt, sim, case.text)
-    finally:
-        signal.signal(signal.SIGTERM, previous)
     progress.update(sim.state.step, sim.state.t, force=True)
     if not (out.every and sim.state.step % out.every == 0):
         _output(sim, series, vtk)
@@ -258,13 +256,56 @@ class _FluidSeries:
     last = _Series.last
 
 
-def run_fluid_case(case, out_dir: str, quiet: bool = False) -> dict[str, Any]:
+class _Interrupts:
+    """Ctrl-C (SIGINT) and SIGTERM while a case runs: the first one is noted and
+    :meth:`check` (called after every step) raises KeyboardInterrupt, so the run stops between
+    two steps with a whole state to checkpoint; a second one raises at once (mid-step: no
+    checkpoint is written then, the last one is kept). Handlers are restored on exit."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.pending = False
+        self.clean = False  # True when the interrupt was raised between steps
+
+    def __enter__(self) -> _Interrupts:
+        self.previous = []
+        if threading.current_thread() is not threading.main_thread():
+            return self  # e.g. a Dask worker thread: signals belong to the main thread
+        self.previous = [(sig, signal.getsignal(sig)) for sig in self.SIGNALS]
+        for sig in self.SIGNALS:
+            signal.signal(sig, self._note)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self.previous:
+            if handler is not None:
+                signal.signal(sig, handler)
+
+    def _note(self, signum, frame) -> None:
+        if self.pending:
+            raise KeyboardInterrupt
+        self.pending = True
+
+    def check(self) -> None:
+        if self.pending:
+            self.clean = True
+            raise KeyboardInterrupt
+
+
+def run_fluid_case(
+    case, out_dir: str, quiet: bool = False, restart: str | None = None
+) -> dict[str, Any]:
     """Run a fluid case (:class:`~lagfsi.case_fluid.FluidCase`) into ``out_dir`` (writable):
     VTK frames on the ``[output]`` cadence (and the first and last state), series.csv,
-    run.log, summary.json. A drag ``damping`` [1/s] acts until ``damping_time`` [s] first."""
+    run.log, summary.json, checkpoint.npz (every ``checkpoint_every`` steps, on Ctrl-C /
+    SIGTERM at the end of the step in progress, and the last good state on a blow-up). A drag
+    ``damping`` [1/s] acts until ``damping_time`` [s] first. ``restart``: a checkpoint of
+    this case to continue from; the continuation is bit-identical to an uninterrupted run."""
     from functools import partial
 
     from .fluid_sim import FluidSimulation, time_step_limits
+    from .io import fluid_checkpoint
     from .io.vtk import write_fluid_frame
 
     log = _logger(out_dir, quiet)
@@ -275,6 +316,7 @@ def run_fluid_case(case, out_dir: str, quiet: bool = False) -> dict[str, Any]:
     series = _FluidSeries(os.path.join(out_dir, "series.csv"), sim)
     writer = partial(write_fluid_frame, walls=out.walls)
     vtk = VtkSeries(out_dir, writer=writer) if out.vtk else None
+    ckpt = os.path.join(out_dir, "checkpoint.npz")
     t0 = time.perf_counter()
     summary: dict[str, Any] = {
         "case": spec.model_dump(mode="json"),
@@ -285,9 +327,20 @@ def run_fluid_case(case, out_dir: str, quiet: bool = False) -> dict[str, Any]:
         "dt_s": sim.dt0,
         "status": "running",
     }
+    # run-loop values a restart needs besides the simulation's own: the settling-drag phase
+    # and the next every_time frame mark [s]
+    loop: dict[str, Any] = {"phase": "drag" if s.damping > 0 else "free"}
+    loop["next_time"] = out.every_time
+    if restart:
+        loop.update(fluid_checkpoint.restore(sim, fluid_checkpoint.load(restart), restart))
+        summary["restarted_from"] = {"file": restart, "step": sim.state.step, "t_s": sim.state.t}
+        log.info(f"restarted from {restart} at step {sim.state.step}, t = {sim.state.t:.6g} s")
     last_out = [-1]
-    next_time = [out.every_time]
     last_log = [-1e9]
+    stop = _Interrupts()
+
+    def save() -> None:
+        fluid_checkpoint.save(ckpt, sim, case.text, loop)
 
     def output() -> None:
         if last_out[0] == sim.state.step:
@@ -318,35 +371,45 @@ def run_fluid_case(case, out_dir: str, quiet: bool = False) -> dict[str, Any]:
         st = sim.state
         if out.every and st.step % out.every == 0:
             output()
-        elif out.every_time and st.t >= next_time[0] * (1 - 1e-12):
+        elif out.every_time and st.t >= loop["next_time"] * (1 - 1e-12):
             output()
-            next_time[0] = (np.floor(st.t / out.every_time + 1e-9) + 1) * out.every_time
+            loop["next_time"] = (np.floor(st.t / out.every_time + 1e-9) + 1) * out.every_time
+        if out.checkpoint_every and st.step % out.checkpoint_every == 0:
+            save()
         progress()
+        stop.check()  # a Ctrl-C / SIGTERM during this step stops here, between steps
 
-    output()
-    previous = signal.getsignal(signal.SIGTERM)
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # a kill -TERM ends it cleanly
+    if sim.state.step == 0:
+        output()
     try:
-        if s.damping > 0:
-            sim.run(t_end=s.damping_time, damping=s.damping, callback=on_step)
-            log.info(f"drag of {s.damping:g} 1/s released at t = {sim.state.t:.6g} s")
-        if s.steps is not None:
-            sim.run(steps=max(s.steps - sim.state.step, 0), callback=on_step)
-        else:
-            sim.run(t_end=s.end_time, callback=on_step)
+        with stop:
+            if loop["phase"] == "drag" and s.damping > 0:
+                sim.run(t_end=s.damping_time, damping=s.damping, callback=on_step)
+                loop["phase"] = "free"
+                log.info(f"drag of {s.damping:g} 1/s released at t = {sim.state.t:.6g} s")
+            if s.steps is not None:
+                sim.run(steps=max(s.steps - sim.state.step, 0), callback=on_step)
+            else:
+                sim.run(t_end=s.end_time, callback=on_step)
     except KeyboardInterrupt:
         summary["status"] = "interrupted"
-        log.info(f"interrupted at step {sim.state.step} (fluid runs write no checkpoint)")
+        if stop.clean:
+            save()
+            log.info(f"interrupted at step {sim.state.step}: checkpoint written to {ckpt}")
+        else:
+            log.info(
+                f"interrupted inside step {sim.state.step} (a second signal): no checkpoint "
+                f"written; the last one in {ckpt}, if any, is kept"
+            )
         _finish(out_dir, summary, sim, series, t0)
         raise
     except SimulationError as exc:
-        output()  # the simulation rolled back to its last good state: keep it
+        save()  # the simulation rolled back to its last good state: keep it
+        output()
         summary.update(status="failed", error=str(exc))
-        log.info(f"run stopped: {exc}; last good state written to the output series")
+        log.info(f"run stopped: {exc}; last good state written to {ckpt} and the output series")
         _finish(out_dir, summary, sim, series, t0)
         raise
-    finally:
-        signal.signal(signal.SIGTERM, previous)
     output()
     progress(force=True)
     summary.update(status="finished", steps=sim.state.step, neighbour_rebuilds=sim.nlist.rebuilds)
