@@ -208,20 +208,22 @@ def rigid_contact_forces(
     n, dim = x.shape
     touching = np.zeros(n, np.int64)
     for i in nb.prange(n):
-        y = np.zeros(3)
-        nb_ = np.zeros(3)
         for a in range(dim):
             f[i, a] = 0.0
             pt[i, a] = x[i, a]
+        # bounding sphere first, without allocating: most particles stop here
         r2 = 0.0
         for a in range(dim):
-            s = 0.0
-            for b in range(dim):
-                s += Q[b, a] * (x[i, b] - c[b])  # y = Q^T (x - c)
-            y[a] = s
-            r2 += s * s
+            r2 += (x[i, a] - c[a]) ** 2
         phi = np.inf
         if np.sqrt(r2) - bound < r_c[i]:
+            y = np.zeros(3)
+            nb_ = np.zeros(3)
+            for a in range(dim):
+                s = 0.0
+                for b in range(dim):
+                    s += Q[b, a] * (x[i, b] - c[b])  # y = Q^T (x - c)
+                y[a] = s
             phi = signed_distance(kind, p, members, y, dim, nb_)
         if phi >= r_c[i]:
             if mu > 0.0:
@@ -278,3 +280,30 @@ def rigid_contact_forces(
             for a in range(dim):
                 f[i, a] -= kt * slip[i, a]
     return touching.sum()
+
+
+@nb.njit(cache=True)
+def rigid_reaction_sums(f, pt, c, f_total, force, torque):
+    """Add the body's forces f (N, dim) [N] into f_total and sum the reaction on the body,
+    force = -sum f_i (dim,) and torque = -sum (pt_i - c) x f_i (3,) [N m], serially in index
+    order (the same answer whatever the thread count)."""
+    n, dim = f.shape
+    for a in range(dim):
+        force[a] = 0.0
+    for a in range(3):
+        torque[a] = 0.0
+    for i in range(n):
+        if f[i, 0] == 0.0 and f[i, dim - 1] == 0.0 and (dim == 2 or f[i, 1] == 0.0):
+            continue
+        for a in range(dim):
+            f_total[i, a] += f[i, a]
+            force[a] -= f[i, a]
+        rx = pt[i, 0] - c[0]
+        ry = pt[i, 1] - c[1]
+        if dim == 2:
+            torque[2] -= rx * f[i, 1] - ry * f[i, 0]
+        else:
+            rz = pt[i, 2] - c[2]
+            torque[0] -= ry * f[i, 2] - rz * f[i, 1]
+            torque[1] -= rz * f[i, 0] - rx * f[i, 2]
+            torque[2] -= rx * f[i, 1] - ry * f[i, 0]

@@ -10,9 +10,14 @@ Liquids*, §3.2), rigid bodies alongside the particles:
 Dynamic relaxation for quasi-static solves (Underwood 1983; adaptive damping of Kilic &
 Madenci 2010, Theor. Appl. Fract. Mech. 53:194):
     v^{n+1/2} = ((2 - c dt) v^{n-1/2} + 2 dt a^n)/(2 + c dt),  u^{n+1} = u^n + dt v^{n+1/2},
-    c = 2 sqrt(u^T K_loc u / u^T u),  K_loc,i = -(a_i^n - a_i^{n-1})/(dt v_i^{n-1/2}),
+    c = 2 sqrt(du^T K_loc du / du^T du) = 2 sqrt(-du . (a^n - a^{n-1}) / du . du),
+    K_loc,i = -(a_i^n - a_i^{n-1})/(dt v_i^{n-1/2}),  du = dt v^{n-1/2} (the last increment),
 with real masses and the stable step, over the free components only; rigid bodies are held
-(at their final prescribed displacement) during a relaxation.
+(at their final prescribed displacement) during a relaxation. Kilic & Madenci weight the
+Rayleigh quotient by the total displacement u; we weight it by the increment du. The two
+agree on the bar cases (same iteration counts), but with a stiff contact penalty the particle
+pressed by a rigid body has a large local stiffness *and* the largest u, so the u-weighted
+estimate overdamps the slow modes (Hertz plate, 100 x 50: 36,000 iterations against 2,000).
 
 Stable step (validation.md §9): the solid alone has omega_max <= 2 c_P / dx (measured, see
 MAX_COURANT); a rigid contact spring k_c on a particle of mass m adds at most k_c / m to
@@ -26,7 +31,7 @@ import numpy as np
 
 from . import boundary as bcs
 from . import rigid as rb
-from .contact import ContactList, contact_forces, rigid_contact_forces
+from .contact import ContactList, contact_forces, rigid_contact_forces, rigid_reaction_sums
 from .errors import InputError
 from .model import Model
 from .solid import (
@@ -149,15 +154,11 @@ class ForceEvaluator:
                 state.rb_x_last[b], state.rb_Q_last[b], state.rb_slip[b], self.f_body,
                 self.points,
             )  # fmt: skip
-            state.f_rigid += self.f_body
-            state.rb_force[b] = -self.f_body.sum(axis=0)  # the particles push back on the body
-            arm = self.points - state.rb_x[b]
-            if m.dim == 2:
-                state.rb_torque[b, 2] = -np.sum(
-                    arm[:, 0] * self.f_body[:, 1] - arm[:, 1] * self.f_body[:, 0]
-                )
-            else:
-                state.rb_torque[b] = -np.cross(arm, self.f_body).sum(axis=0)
+            # f_rigid += the body's forces; the reaction on the body, -sum f_i, and its torque
+            rigid_reaction_sums(
+                self.f_body, self.points, state.rb_x[b], state.f_rigid, state.rb_force[b],
+                state.rb_torque[b],
+            )  # fmt: skip
         if friction:
             state.x_last[:] = x
         state.rb_x_last[:] = state.rb_x
@@ -230,11 +231,9 @@ class Relaxation:
         s.step += 1
         self.forces(s)
         a = s.a * free
-        du = s.u * free
+        du = dt * v_half * free
         uu = float(np.sum(du * du))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            k_loc = np.where(np.abs(v_half) > 0, -(a - self.a_old) / (dt * v_half), 0.0)
-        uku = float(np.sum(du * k_loc * du))
+        uku = -float(np.sum((a - self.a_old) * du))  # du^T K_loc du without dividing by v
         self.c = 2.0 * np.sqrt(uku / uu) if uu > 0 and uku > 0 else 0.0
         self.c = min(self.c, 1.9 / dt)  # keep (2 - c dt) > 0
         s.v[:] = ((2.0 - self.c * dt) * v_half + 2.0 * dt * a) / (2.0 + self.c * dt)

@@ -9,6 +9,7 @@ from collections.abc import Callable
 
 from .bar import compression, shear, tension
 from .fluid import dambreak, hydrostatic, poiseuille
+from .hertz import hertz, hertz3d
 from .patch import patch
 from .report import CaseResult, format_table
 
@@ -17,6 +18,8 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "compression": compression,
     "shear": shear,
     "patch": patch,
+    "hertz": hertz,
+    "hertz3d": hertz3d,
     "hydrostatic": hydrostatic,
     "dambreak": dambreak,
     "poiseuille": poiseuille,
