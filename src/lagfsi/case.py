@@ -62,7 +62,7 @@ class SolidSpec(_Strict):
     model: Literal["correspondence", "pair_bond"] = "correspondence"
     strain: Literal["svk", "linear"] = "svk"
     horizon_dx: Annotated[float, Field(gt=1, le=4)] = 1.99
-    hourglass: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 1.0
+    hourglass: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.5
     contact_stiffness: PosFloat = 1.0
 
 

@@ -89,10 +89,32 @@ class ForceEvaluator:
         m = self.model
         # 1. bonded (linked) particles: the solid's internal forces
         if m.options.model == "correspondence":
+            # the hourglass moment M is gathered into P's slot, which the stress pass reads
+            # before it writes the stress there
             displacement_gradient(
-                m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.Kinv, m.h, state.H
+                m.X,
+                state.u,
+                m.volume,
+                m.bond_offsets,
+                m.bond_indices,
+                m.Kinv,
+                m.E,
+                m.h,
+                state.H,
+                state.P,
             )
-            stress_times_kinv(state.H, m.Kinv, m.lam, m.G, self.strain, state.P, state.A)
+            stress_times_kinv(
+                state.H,
+                m.Kinv,
+                m.lam,
+                m.G,
+                self.strain,
+                m.hourglass_moment,
+                state.P,
+                m.options.hourglass,
+                state.P,
+                state.A,
+            )
             correspondence_forces(
                 m.X,
                 state.u,

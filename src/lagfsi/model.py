@@ -26,7 +26,7 @@ from .geometry import Box, Region, fill
 from .kernels import CUBIC_SPLINE, kernel_w_many
 from .materials import ElasticSolid
 from .neighbors import neighbor_csr
-from .solid import STRAIN_KINDS, pair_bond_constant
+from .solid import STRAIN_KINDS, hourglass_tensor, pair_bond_constant
 
 Array = np.ndarray
 SOLID_MODELS = ("correspondence", "pair_bond")
@@ -42,15 +42,16 @@ class SolidOptions:
     horizon_dx: bond horizon / dx; pairs closer than this in the reference state are linked.
         The default 1.99 links each particle to the 3^dim - 1 cubes it touches (face, edge,
         corner): the paper's "fused" neighbours.
-    hourglass: the dimensionless hourglass-control coefficient alpha (Ganzenmüller 2015).
-        It acts only on non-affine motion, so it does not bias homogeneous static answers.
+    hourglass: alpha, the weight of the hourglass energy (alpha/4) sum c_ij |F_i X_ij - x_ij|^2
+        (lagfsi.solid). It acts only on non-affine motion, so it does not bias homogeneous
+        static answers; 0.5 makes the checkerboard mode as stiff as an ordinary short wave.
     contact_stiffness: kappa, the unlinked-contact penalty relative to a cube's stiffness.
     """
 
     model: str = "correspondence"
     strain: str = "svk"
     horizon_dx: float = 1.99
-    hourglass: float = 1.0
+    hourglass: float = 0.5
     contact_stiffness: float = 1.0
 
     def __post_init__(self) -> None:
@@ -96,6 +97,7 @@ class Model:
     bond_offsets: Array  # (N+1,) int64
     bond_indices: Array  # (M,) int32
     Kinv: Array  # (N, dim, dim) inverse reference shape tensor [1/m^2]
+    hourglass_moment: Array  # (N, dim, dim) C_i of the hourglass energy (solid.hourglass_tensor)
     pair_c: Array  # (N,) calibrated bond constant; pair_bond only (else empty)
     pair_beta: float  # face-bond factor making the pair-bond lattice isotropic
     nu_pinned: float | None  # the Poisson ratio the pair-bond lattice is pinned to
@@ -267,6 +269,7 @@ class ModelBuilder:
         # the kernel correction is needed by the correspondence forces and, for strain output,
         # by the pair-bond model too
         Kinv = shape_tensor_inverse(X, vol, offsets, indices, h)
+        hourglass_moment = hourglass_tensor(X, vol, offsets, indices, E, h)
         pair_c = np.zeros(0)
         pair_beta = 1.0
         nu_pinned = None
@@ -309,6 +312,7 @@ class ModelBuilder:
             bond_offsets=offsets,
             bond_indices=indices,
             Kinv=Kinv,
+            hourglass_moment=hourglass_moment,
             pair_c=pair_c,
             pair_beta=pair_beta,
             nu_pinned=nu_pinned,

@@ -20,6 +20,7 @@ Array = np.ndarray
 def displacement_gradients(model: Model, state: State) -> Array:
     """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh)."""
     H = np.zeros((model.n, model.dim, model.dim))
+    moment = np.zeros_like(H)  # the hourglass moment, not needed here
     displacement_gradient(
         model.X,
         state.u,
@@ -27,8 +28,10 @@ def displacement_gradients(model: Model, state: State) -> Array:
         model.bond_offsets,
         model.bond_indices,
         model.Kinv,
+        model.E,
         model.h,
         H,
+        moment,
     )
     return H
 
@@ -112,3 +115,34 @@ def section_average(
     if not sel.any():
         raise ValueError(f"section at X[{axis}] = {coordinate} m selects no particle")
     return sigma[sel].mean(axis=0)
+
+
+def strain_energy(model: Model, state: State) -> float:
+    """Stored energy [J] of the correspondence model: sum_i V_i psi(F_i) plus the hourglass
+    energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid), whose negative
+    gradient the internal forces are. psi = lambda/2 tr(E)^2 + G E:E with E the Green strain
+    (St Venant-Kirchhoff) or the small strain ("linear")."""
+    from .kernels import CUBIC_SPLINE, kernel_w_many
+
+    if model.options.model != "correspondence":
+        raise ValueError("strain_energy is defined for the correspondence model")
+    H = displacement_gradients(model, state)
+    Ht = np.swapaxes(H, 1, 2)
+    E = (
+        0.5 * (H + Ht)
+        if model.options.strain == "linear"
+        else 0.5 * (H + Ht + np.einsum("nki,nkj->nij", H, H))
+    )
+    tr = np.einsum("nii->n", E)
+    elastic = np.sum(
+        model.volume * (0.5 * model.lam * tr**2 + model.G * np.einsum("nij,nij->n", E, E))
+    )
+    row = np.repeat(np.arange(model.n), np.diff(model.bond_offsets))
+    col = model.bond_indices
+    Xij = model.X[col] - model.X[row]
+    uij = state.u[col] - state.u[row]
+    R = np.linalg.norm(Xij, axis=1)
+    w = kernel_w_many(CUBIC_SPLINE, R, model.h, model.dim)
+    c = model.volume[row] * model.volume[col] * w * 0.5 * (model.E[row] + model.E[col]) / R**2
+    e = np.einsum("nab,nb->na", H[row], Xij) - uij
+    return float(elastic + 0.25 * model.options.hourglass * np.sum(c * np.sum(e * e, axis=1)))

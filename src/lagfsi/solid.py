@@ -6,13 +6,18 @@ Default, *correspondence* (total-Lagrangian, kernel-corrected) model — Silling
     F_i = [sum_j V_j w_ij x_ij (x) X_ij] K_i^-1          deformation gradient, exact if affine
         (computed as F = I + H, H from displacement differences, to keep tiny strains exact)
     P_i = P(F_i)                                           first Piola-Kirchhoff stress
-    f_i = sum_j V_i V_j w_ij (P_i K_i^-1 + P_j K_j^-1) X_ij       = -dW/dx_i
-        - (alpha/2) sum_j V_i V_j w_ij E/|X_ij|^2 (d_i + d_j) x_ij/|x_ij|   hourglass control
+    f_i = -dW/dx_i,  W = sum_i V_i psi(F_i) + W_hg,
+    W_hg = (alpha/4) sum_i sum_j c_ij |e_ij^i|^2,  e_ij^i = F_i X_ij - x_ij,  c_ij = V_i V_j w_ij E_ij/|X_ij|^2,
+    f_i = sum_j V_i V_j w_ij (A_i + A_j) X_ij - (alpha/2) sum_j c_ij (e_ij^i + e_ij^j),
+    A_i = (P_i + P_hg,i) K_i^-1,  P_hg,i = (alpha/2) sum_j V_j w_ij E_ij/|X_ij|^2 e_ij^i (x) X_ij,
 
-with X_ij = X_j - X_i (reference), x_ij = x_j - x_i (current), d_i = (F_i X_ij - x_ij) . x_ij/|x_ij|
-the bond's departure from the affine motion F_i predicts. The hourglass term (Ganzenmüller
-2015, eq. 20) is a central pair force, zero for any affine motion, so it does not bias a
-homogeneous static answer; it only stiffens the zero-energy (non-affine) modes.
+with X_ij = X_j - X_i (reference), x_ij = x_j - x_i (current). Hourglass control is an energy
+penalty on each bond's departure from the affine motion its end particle's F predicts: the
+direct term is Ganzenmüller's (2015, eq. 20) without the projection on the bond, and the P_hg
+term is its exact derivative through F, which makes the forces conservative (undamped
+vibrations keep their energy, tested) as well as objective (|e| is rotation invariant: angular
+momentum is conserved). It vanishes for any affine motion, so it does not bias a homogeneous
+static answer; it only stiffens the zero-energy (non-affine) modes.
 
 Stress laws (``strain`` option): "svk" (default) St Venant-Kirchhoff, E = (F^T F - I)/2,
 S = lambda tr(E) I + 2 G E, P = F S: Hooke's law at small strain, objective under rotation,
@@ -42,8 +47,28 @@ STRAIN_KINDS = {"svk": STRAIN_SVK, "linear": STRAIN_LINEAR}
 
 
 @nb.njit(parallel=True, cache=True)
-def displacement_gradient(X, u, volume, offsets, indices, Kinv, h, H):
-    """H_i = F_i - I = [sum_j V_j w_ij (u_j - u_i) (x) X_ij] K_i^-1, (N, dim, dim), into ``H``.
+def hourglass_tensor(X, volume, offsets, indices, E, h):
+    """C_i = sum_j V_j w_ij E_ij / |X_ij|^2 X_ij (x) X_ij [Pa m^dim / m^... ], (N, dim, dim): the
+    static moment the hourglass energy needs (E_ij the mean Young's modulus of the pair)."""
+    n, dim = X.shape
+    C = np.zeros((n, dim, dim))
+    for i in nb.prange(n):
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            R2 = 0.0
+            for a in range(dim):
+                R2 += (X[j, a] - X[i, a]) ** 2
+            c = volume[j] * kernel_w(CUBIC_SPLINE, np.sqrt(R2), h, dim) * 0.5 * (E[i] + E[j]) / R2
+            for a in range(dim):
+                for b in range(dim):
+                    C[i, a, b] += c * (X[j, a] - X[i, a]) * (X[j, b] - X[i, b])
+    return C
+
+
+@nb.njit(parallel=True, cache=True)
+def displacement_gradient(X, u, volume, offsets, indices, Kinv, E, h, H, M):
+    """H_i = F_i - I = [sum_j V_j w_ij (u_j - u_i) (x) X_ij] K_i^-1 into ``H`` (N, dim, dim),
+    and the hourglass moment M_i = sum_j V_j w_ij E_ij/|X_ij|^2 (u_j - u_i) (x) X_ij into ``M``.
 
     Summing displacement differences, not positions, keeps strains of 1e-9 exact in float64
     (F - I would cancel to round-off). Accumulated in registers; the z terms vanish in 2-D.
@@ -52,25 +77,37 @@ def displacement_gradient(X, u, volume, offsets, indices, Kinv, h, H):
     three = dim == 3
     for i in nb.prange(n):
         m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
+        q00 = q01 = q02 = q10 = q11 = q12 = q20 = q21 = q22 = 0.0
         for k in range(offsets[i], offsets[i + 1]):
             j = indices[k]
             d0 = X[j, 0] - X[i, 0]
             d1 = X[j, 1] - X[i, 1]
             d2 = X[j, 2] - X[i, 2] if three else 0.0
-            w = kernel_w(CUBIC_SPLINE, np.sqrt(d0 * d0 + d1 * d1 + d2 * d2), h, dim) * volume[j]
-            a0 = (u[j, 0] - u[i, 0]) * w
-            a1 = (u[j, 1] - u[i, 1]) * w
-            a2 = (u[j, 2] - u[i, 2]) * w if three else 0.0
-            m00 += a0 * d0
-            m01 += a0 * d1
-            m02 += a0 * d2
-            m10 += a1 * d0
-            m11 += a1 * d1
-            m12 += a1 * d2
-            m20 += a2 * d0
-            m21 += a2 * d1
-            m22 += a2 * d2
-        for c in range(dim):  # H_i <- M_i K_i^-1, column c
+            R2 = d0 * d0 + d1 * d1 + d2 * d2
+            w = kernel_w(CUBIC_SPLINE, np.sqrt(R2), h, dim) * volume[j]
+            g = w * 0.5 * (E[i] + E[j]) / R2
+            a0 = u[j, 0] - u[i, 0]
+            a1 = u[j, 1] - u[i, 1]
+            a2 = u[j, 2] - u[i, 2] if three else 0.0
+            m00 += w * a0 * d0
+            m01 += w * a0 * d1
+            m02 += w * a0 * d2
+            m10 += w * a1 * d0
+            m11 += w * a1 * d1
+            m12 += w * a1 * d2
+            m20 += w * a2 * d0
+            m21 += w * a2 * d1
+            m22 += w * a2 * d2
+            q00 += g * a0 * d0
+            q01 += g * a0 * d1
+            q02 += g * a0 * d2
+            q10 += g * a1 * d0
+            q11 += g * a1 * d1
+            q12 += g * a1 * d2
+            q20 += g * a2 * d0
+            q21 += g * a2 * d1
+            q22 += g * a2 * d2
+        for c in range(dim):
             k0 = Kinv[i, 0, c]
             k1 = Kinv[i, 1, c]
             k2 = Kinv[i, 2, c] if three else 0.0
@@ -78,22 +115,39 @@ def displacement_gradient(X, u, volume, offsets, indices, Kinv, h, H):
             H[i, 1, c] = m10 * k0 + m11 * k1 + m12 * k2
             if three:
                 H[i, 2, c] = m20 * k0 + m21 * k1 + m22 * k2
+        M[i, 0, 0] = q00
+        M[i, 0, 1] = q01
+        M[i, 1, 0] = q10
+        M[i, 1, 1] = q11
+        if three:
+            M[i, 0, 2] = q02
+            M[i, 1, 2] = q12
+            M[i, 2, 0] = q20
+            M[i, 2, 1] = q21
+            M[i, 2, 2] = q22
 
 
 @nb.njit(parallel=True, cache=True)
-def stress_times_kinv(H, Kinv, lam, G, strain, P, A):
-    """P_i = P(I + H_i) and A_i = P_i K_i^-1 for every particle (written into P, A).
-
-    The strain is formed in P's slot and turned into the stress in place, with A's slot as
-    scratch for S2 (St Venant-Kirchhoff, P = F S2), so no temporaries are allocated.
+def stress_times_kinv(H, Kinv, lam, G, strain, C, M, alpha, P, A):
+    """P_i = P(I + H_i) (the elastic first Piola-Kirchhoff stress) into ``P`` and
+    A_i = (P_i + P_hg,i) K_i^-1 into ``A``, with P_hg,i = (alpha/2)(H_i C_i - M_i) the stress of
+    the hourglass energy (module docstring). ``M`` may be the same array as ``P``: it is read
+    before P is written. No temporaries are allocated (column/row scalars).
     """
     n, dim = H.shape[0], H.shape[1]
+    three = dim == 3
     for i in nb.prange(n):
+        for a in range(dim):  # P_hg first, into A's slot, while M is still intact
+            for k in range(dim):
+                phg = -M[i, a, k]
+                for q in range(dim):
+                    phg += H[i, a, q] * C[i, q, k]
+                A[i, a, k] = 0.5 * alpha * phg
         tr = 0.0
-        for a in range(dim):
+        for a in range(dim):  # strain: linear sym(H), or Green (H + H^T + H^T H)/2
             for b in range(dim):
                 e = 0.5 * (H[i, a, b] + H[i, b, a])
-                if strain != STRAIN_LINEAR:  # Green strain (H + H^T + H^T H)/2
+                if strain != STRAIN_LINEAR:
                     for k in range(dim):
                         e += 0.5 * H[i, k, a] * H[i, k, b]
                 P[i, a, b] = e
@@ -101,30 +155,33 @@ def stress_times_kinv(H, Kinv, lam, G, strain, P, A):
         for a in range(dim):
             for b in range(dim):
                 P[i, a, b] = 2.0 * G[i] * P[i, a, b] + (lam[i] * tr if a == b else 0.0)
-        if strain != STRAIN_LINEAR:  # P = F S2 = S2 + H S2
-            for a in range(dim):
-                for b in range(dim):
-                    A[i, a, b] = P[i, a, b]
-            for a in range(dim):
-                for b in range(dim):
-                    c = A[i, a, b]
-                    for k in range(dim):
-                        c += H[i, a, k] * A[i, k, b]
-                    P[i, a, b] = c
-        for a in range(dim):
+        if strain != STRAIN_LINEAR:  # P = F S2 = S2 + H S2, column by column in place
             for b in range(dim):
-                c = 0.0
-                for k in range(dim):
-                    c += P[i, a, k] * Kinv[i, k, b]
-                A[i, a, b] = c
+                s0 = P[i, 0, b]
+                s1 = P[i, 1, b]
+                s2 = P[i, 2, b] if three else 0.0
+                for a in range(dim):
+                    extra = H[i, a, 0] * s0 + H[i, a, 1] * s1
+                    if three:
+                        extra += H[i, a, 2] * s2
+                    P[i, a, b] += extra
+        for a in range(dim):  # A = (P + P_hg) K^-1, row by row in place
+            r0 = P[i, a, 0] + A[i, a, 0]
+            r1 = P[i, a, 1] + A[i, a, 1]
+            r2 = P[i, a, 2] + A[i, a, 2] if three else 0.0
+            for b in range(dim):
+                v = r0 * Kinv[i, 0, b] + r1 * Kinv[i, 1, b]
+                if three:
+                    v += r2 * Kinv[i, 2, b]
+                A[i, a, b] = v
 
 
 @nb.njit(parallel=True, cache=True)
 def correspondence_forces(X, u, volume, offsets, indices, H, A, E, h, alpha, f):
-    """Internal force f_i [N] (N, dim) of the correspondence model with hourglass control.
+    """Internal force f_i [N] (N, dim): -dW/dx_i of the elastic plus hourglass energy.
 
-    Per bond: t = V_i V_j w (A_i + A_j) X_ij, plus the central hourglass force
-    -(alpha/2) V_i V_j w E_ij/|X|^2 (d_i + d_j) x_ij/|x_ij| (module docstring).
+    Per bond: t = V_i V_j w (A_i + A_j) X_ij, and the direct hourglass term
+    -(alpha/2) c_ij (e_i + e_j), e = H X_ij - u_ij of each end, c_ij = V_i V_j w E_ij/|X_ij|^2.
     """
     n, dim = X.shape
     three = dim == 3
@@ -138,13 +195,8 @@ def correspondence_forces(X, u, volume, offsets, indices, H, A, E, h, alpha, f):
             u0 = u[j, 0] - u[i, 0]
             u1 = u[j, 1] - u[i, 1]
             u2 = u[j, 2] - u[i, 2] if three else 0.0
-            x0 = X0 + u0
-            x1 = X1 + u1
-            x2 = X2 + u2
             R2 = X0 * X0 + X1 * X1 + X2 * X2
-            r2 = x0 * x0 + x1 * x1 + x2 * x2
             vvw = volume[i] * volume[j] * kernel_w(CUBIC_SPLINE, np.sqrt(R2), h, dim)
-            # (F X_ij - x_ij) = H X_ij - u_ij for both particles: no cancellation at tiny strain
             e0 = (H[i, 0, 0] * X0 + H[i, 0, 1] * X1 - u0) + (H[j, 0, 0] * X0 + H[j, 0, 1] * X1 - u0)
             e1 = (H[i, 1, 0] * X0 + H[i, 1, 1] * X1 - u1) + (H[j, 1, 0] * X0 + H[j, 1, 1] * X1 - u1)
             e2 = 0.0
@@ -154,7 +206,7 @@ def correspondence_forces(X, u, volume, offsets, indices, H, A, E, h, alpha, f):
                 e2 = (H[i, 2, 0] * X0 + H[i, 2, 1] * X1 + H[i, 2, 2] * X2 - u2) + (
                     H[j, 2, 0] * X0 + H[j, 2, 1] * X1 + H[j, 2, 2] * X2 - u2
                 )
-            hg = -0.25 * alpha * vvw * (E[i] + E[j]) / R2 * (e0 * x0 + e1 * x1 + e2 * x2) / r2
+            hg = -0.25 * alpha * vvw * (E[i] + E[j]) / R2
             t0 = (A[i, 0, 0] * X0 + A[i, 0, 1] * X1) + (A[j, 0, 0] * X0 + A[j, 0, 1] * X1)
             t1 = (A[i, 1, 0] * X0 + A[i, 1, 1] * X1) + (A[j, 1, 0] * X0 + A[j, 1, 1] * X1)
             if three:
@@ -163,9 +215,9 @@ def correspondence_forces(X, u, volume, offsets, indices, H, A, E, h, alpha, f):
                 t2 = (A[i, 2, 0] * X0 + A[i, 2, 1] * X1 + A[i, 2, 2] * X2) + (
                     A[j, 2, 0] * X0 + A[j, 2, 1] * X1 + A[j, 2, 2] * X2
                 )
-                f2 += vvw * t2 + hg * x2
-            f0 += vvw * t0 + hg * x0
-            f1 += vvw * t1 + hg * x1
+                f2 += vvw * t2 + hg * e2
+            f0 += vvw * t0 + hg * e0
+            f1 += vvw * t1 + hg * e1
         f[i, 0] = f0
         f[i, 1] = f1
         if three:
