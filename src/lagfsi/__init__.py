@@ -22,7 +22,20 @@ from .errors import InputError, SimulationError
 from .geometry import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
 from .materials import STEEL, ElasticSolid
 from .model import Model, ModelBuilder, SolidOptions
-from .results import reaction, section_average, strain, stress, von_mises
+from .results import reaction, section_average, strain, strain_energy, stress, von_mises
+from .rigid import (
+    Free,
+    HalfSpace,
+    ParticleRigid,
+    Prescribed,
+    RigidBox,
+    RigidContact,
+    RigidCylinder,
+    RigidDisk,
+    RigidSphere,
+    contact_pressure,
+    rigid_reaction,
+)
 from .simulation import Simulation, StaticInfo
 from .state import State
 
@@ -59,4 +72,16 @@ __all__ = [
     "strain",
     "stress",
     "von_mises",
+    "Free",
+    "HalfSpace",
+    "ParticleRigid",
+    "Prescribed",
+    "RigidBox",
+    "RigidContact",
+    "RigidCylinder",
+    "RigidDisk",
+    "RigidSphere",
+    "contact_pressure",
+    "rigid_reaction",
+    "strain_energy",
 ]
