@@ -16,6 +16,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import numba as nb
 import numpy as np
 
 from . import boundary as bcs
@@ -23,7 +24,7 @@ from . import rigid as rb
 from .bonds import build_bonds, check_horizon, shape_tensor_inverse
 from .errors import InputError, check_positive
 from .geometry import Box, Region, fill
-from .kernels import CUBIC_SPLINE, kernel_w_many
+from .kernels import CUBIC_SPLINE, kernel_w
 from .materials import ElasticSolid
 from .neighbors import neighbor_csr
 from .solid import STRAIN_KINDS, hourglass_tensor, pair_bond_constant
@@ -412,18 +413,27 @@ def _body_index(names: list[str], name: str) -> int:
     return names.index(name)
 
 
-def _normals(X: Array, volume: Array, offsets: Array, indices: Array, h: float) -> Array:
-    """Outward normal estimate n_i ~ -sum_j V_j w_ij X_ij, normalised; 0 where it vanishes."""
-    dim = X.shape[1]
-    row = np.repeat(np.arange(X.shape[0]), np.diff(offsets))
-    Xij = X[indices] - X[row]
-    w = kernel_w_many(CUBIC_SPLINE, np.linalg.norm(Xij, axis=1), h, dim)
-    s = np.zeros_like(X)
-    np.add.at(s, row, -(volume[indices] * w)[:, None] * Xij)
-    mag = np.linalg.norm(s, axis=1)
-    # interior particles: the sum cancels to round-off; call it zero
-    scale = volume[0] * np.max(w) * h if w.size else 1.0
-    out = np.zeros_like(s)
-    big = mag > 1e-8 * scale
-    out[big] = s[big] / mag[big, None]
+@nb.njit(parallel=True, cache=True)
+def _normals(X, volume, offsets, indices, h):
+    """Outward normal estimate n_i ~ -sum_j V_j w_ij X_ij, normalised; 0 where it vanishes
+    (interior particles, where the sum cancels to round-off). A gather loop: no (M, dim)
+    temporaries, which would dominate the peak memory of a large build."""
+    n, dim = X.shape
+    out = np.zeros((n, dim))
+    for i in nb.prange(n):
+        s = np.zeros(3)
+        wmax = 0.0
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            r2 = 0.0
+            for a in range(dim):
+                r2 += (X[j, a] - X[i, a]) ** 2
+            w = kernel_w(CUBIC_SPLINE, np.sqrt(r2), h, dim)
+            wmax = max(wmax, w)
+            for a in range(dim):
+                s[a] -= volume[j] * w * (X[j, a] - X[i, a])
+        mag = np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
+        if mag > 1e-8 * volume[i] * wmax * h:
+            for a in range(dim):
+                out[i, a] = s[a] / mag
     return out

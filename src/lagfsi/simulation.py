@@ -81,7 +81,7 @@ class Simulation:
         rb.impose(model, self.state, 0.0, 0.0)
         impose_kinematics(model, self.state, 0.0)
         self.forces(self.state)
-        self._good = self.state.copy()
+        self._good = self.state.snapshot()
 
     # -- dynamic --------------------------------------------------------------------------
     def run(
@@ -143,10 +143,11 @@ class Simulation:
                 f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
                 "gone unstable (time step too large, or a load too violent)"
             )
-        self._good = s.copy()
+        self._good = s.snapshot()
 
     def _fail(self, message: str) -> None:
-        self.state = self._good.copy()
+        self.state.restore(self._good)
+        self.forces(self.state)  # the work arrays of the good state
         raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
 
     # -- quasi-static -----------------------------------------------------------------------
@@ -181,7 +182,7 @@ class Simulation:
             if it % self.check_every == 0:
                 if not np.all(np.isfinite(s.u)):
                     self._fail(f"dynamic relaxation diverged at iteration {it}")
-                self._good = s.copy()
+                self._good = s.snapshot()
         res = self._residual()
         s.v[:] = 0.0
         info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)

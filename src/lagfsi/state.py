@@ -96,6 +96,33 @@ class State:
             return self.f_int + self.f_contact + self.f_rigid + self.f_ext
         return self.f_int + self.f_contact + self.f_ext
 
+    #: Work arrays recomputed from the rest by every force evaluation (not kept in snapshots).
+    DERIVED = ("H", "P", "A", "f_int", "f_contact", "f_ext", "a", "f_rigid")
+
+    def snapshot(self) -> State:
+        """A copy of everything but the derived work arrays: what a rollback needs (a fraction
+        of the memory of :meth:`copy`)."""
+        return State(
+            **{
+                k: (
+                    np.empty((0,))
+                    if k in self.DERIVED
+                    else (v.copy() if isinstance(v, np.ndarray) else v)
+                )
+                for k, v in self.__dict__.items()
+            }
+        )
+
+    def restore(self, snap: State) -> None:
+        """Put a :meth:`snapshot` back in place (the derived arrays must then be recomputed)."""
+        for k, v in snap.__dict__.items():
+            if k in self.DERIVED:
+                continue
+            if isinstance(v, np.ndarray):
+                getattr(self, k)[...] = v
+            else:
+                setattr(self, k, v)
+
     def copy(self) -> State:
         return State(
             **{k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in self.__dict__.items()}

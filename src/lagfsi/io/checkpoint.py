@@ -66,4 +66,4 @@ def restore(sim: Simulation, data: dict[str, np.ndarray]) -> None:
     if "contacts.x_built" in data:
         sim.forces.contacts.x_built = None
         sim.forces.contacts.update(data["contacts.x_built"])
-    sim._good = st.copy()
+    sim._good = st.snapshot()
