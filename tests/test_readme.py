@@ -3,7 +3,9 @@
 import pathlib
 import re
 
-BLOCKS = re.findall(r"```python\n(.*?)```", (pathlib.Path(__file__).parents[1] / "README.md").read_text(), re.S)
+BLOCKS = re.findall(
+    r"```python\n(.*?)```", (pathlib.Path(__file__).parents[1] / "README.md").read_text(), re.S
+)
 
 
 def test_readme_solid_example_runs(capsys):

@@ -93,6 +93,10 @@ def test_cli_sweep(tmp_path):
 def test_dynamic_cases_run_in_worker_threads(tmp_path):
     """A dynamic run installs its Ctrl-C handling only in the main thread; on a Dask worker
     thread it must still run."""
-    rows = sweep(str(CASES_DIR / "cantilever.toml"), {"simulation.steps": [40, 80]}, out_dir=str(tmp_path),
-                 workers=2)
+    rows = sweep(
+        str(CASES_DIR / "cantilever.toml"),
+        {"simulation.steps": [40, 80]},
+        out_dir=str(tmp_path),
+        workers=2,
+    )
     assert [r["status"] for r in rows] == ["finished", "finished"], rows
