@@ -63,8 +63,11 @@ def shape_tensor_inverse(
     K = _shape_tensors(X, volume, offsets, indices, h)
     dim = X.shape[1]
     scale = np.einsum("nii->n", K) / dim
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cond = np.linalg.cond(K)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        try:
+            cond = np.linalg.cond(K / np.where(scale > 0, scale, 1.0)[:, None, None])
+        except np.linalg.LinAlgError:  # non-finite entries: every family is suspect
+            cond = np.full(K.shape[0], np.inf)
     bad = np.flatnonzero(~(scale > 0) | ~np.isfinite(cond) | (cond > 1e8))
     if bad.size:
         i = int(bad[0])

@@ -31,6 +31,8 @@ from .solid import STRAIN_KINDS, hourglass_tensor, pair_bond_constant
 
 Array = np.ndarray
 SOLID_MODELS = ("correspondence", "pair_bond")
+#: Lattice spacings accepted [m]: from a micrometre-scale lattice to a kilometre.
+DX_RANGE = (1e-9, 1e3)
 
 
 @dataclass(frozen=True)
@@ -169,6 +171,11 @@ class ModelBuilder:
             raise InputError("dim", dim, "2 or 3")
         self.dim = dim
         self.dx = check_positive("dx", dx)
+        if not DX_RANGE[0] <= self.dx <= DX_RANGE[1]:
+            # outside this range particle volumes (dx^dim) under- or overflow float64 sums
+            raise InputError(
+                "dx", dx, f"a lattice spacing between {DX_RANGE[0]:g} m and {DX_RANGE[1]:g} m"
+            )
         if dim == 2 and plane not in ("strain", "stress"):
             raise InputError("plane", plane, '"strain" or "stress" for a 2-D model')
         self.plane = plane if dim == 2 else "3d"
