@@ -90,6 +90,18 @@ def _visit(i, x, coords, shape, order, start, r2max, out, count_only, pos):
     return n_found
 
 
+@nb.njit(cache=True, inline="always")
+def _sort_row(indices, lo, hi):
+    """Insertion sort of one (short) CSR row: sorted rows make the output order-independent."""
+    for a in range(lo + 1, hi):
+        v = indices[a]
+        b = a - 1
+        while b >= lo and indices[b] > v:
+            indices[b + 1] = indices[b]
+            b -= 1
+        indices[b + 1] = v
+
+
 @nb.njit(parallel=True, cache=True)
 def _csr(x, coords, shape, order, start, radius):
     n = x.shape[0]
@@ -105,14 +117,7 @@ def _csr(x, coords, shape, order, start, radius):
     for i in nb.prange(n):
         lo = offsets[i]
         _visit(i, x, coords, shape, order, start, r2max, indices, False, lo)
-        # insertion sort of the (short) row: sorted rows make the output order-independent
-        for a in range(lo + 1, offsets[i + 1]):
-            v = indices[a]
-            b = a - 1
-            while b >= lo and indices[b] > v:
-                indices[b + 1] = indices[b]
-                b -= 1
-            indices[b + 1] = v
+        _sort_row(indices, lo, offsets[i + 1])
     return offsets, indices
 
 
@@ -256,13 +261,7 @@ def _csr_periodic(x, coords, shape, periodic, period, order, start, radius):
         _visit_periodic(
             i, x, coords, shape, periodic, period, order, start, r2max, indices, False, lo
         )
-        for a in range(lo + 1, offsets[i + 1]):
-            v = indices[a]
-            b = a - 1
-            while b >= lo and indices[b] > v:
-                indices[b + 1] = indices[b]
-                b -= 1
-            indices[b + 1] = v
+        _sort_row(indices, lo, offsets[i + 1])
     return offsets, indices
 
 
