@@ -10,6 +10,9 @@ from .integrator import stable_time_step
 #: Measured throughput of the bonded solid, particle-updates per second on 2 cores
 #: (benchmarks/solid_throughput.py, 3-D, 10k particles: 1.27e6). Used for the estimate only.
 SOLID_UPDATES_PER_S = 1.0e6
+#: Measured WCSPH throughput on 2 cores (benchmarks/fluid_dambreak.py, 2-D dam break, 100k
+#: fluid particles: 1.37e6 particle-steps/s). Used for the estimate only.
+FLUID_UPDATES_PER_S = 1.3e6
 #: Bytes per particle of the State's arrays, per (dim) component: u, v, a and three force
 #: arrays are (N, dim); H, P, A are (N, dim, dim).
 STATE_VECTORS, STATE_TENSORS = 7, 3
@@ -91,12 +94,18 @@ def describe_fluid_case(case) -> str:
         + (" (adaptive)" if s.dt is None else f"; fixed dt = {s.dt:.4g} s")
     )
     if s.steps is not None:
+        steps = s.steps
         lines.append(f"run: {s.steps} steps")
     else:
+        steps = int(np.ceil(s.end_time / sim.dt0))
         lines.append(
-            f"run: to t = {s.end_time:.6g} s, about {int(np.ceil(s.end_time / sim.dt0))} steps "
+            f"run: to t = {s.end_time:.6g} s, about {steps} steps "
             "at the initial dt (adaptive steps shrink as the flow speeds up)"
         )
+    lines.append(
+        f"estimated run time: {model.n * steps / FLUID_UPDATES_PER_S:.3g} s "
+        f"(at {FLUID_UPDATES_PER_S:.2g} particle-steps/s), plus kernel compile on first use"
+    )
     if s.damping > 0:
         lines.append(f"settling drag {s.damping:g} 1/s until t = {s.damping_time:.6g} s")
     lines.append(
