@@ -28,6 +28,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from . import boundary as bcs
+from . import case_rigid
 from . import geometry as geo
 from .errors import InputError
 from .materials import ElasticSolid
@@ -207,6 +208,7 @@ class CaseSpec(_Strict):
     solid: SolidSpec = SolidSpec()
     materials: dict[str, ElasticSpec]
     bodies: list[BodySpec] = Field(min_length=1)
+    rigid_bodies: list[case_rigid.RigidBodySpec] = []  # lagfsi.case_rigid
     regions: list[RegionSpec] = []
     conditions: list[ConditionSpec] = []
     output: OutputSpec = OutputSpec()
@@ -332,6 +334,7 @@ class Case:
             b.add_region(r)
         for k, c in enumerate(self.spec.conditions):
             b.add(self._condition(c, k, regions, s.dim))
+        case_rigid.add_rigid_bodies(b, self.spec.rigid_bodies)
         return b
 
     def build(self) -> Model:

@@ -31,6 +31,7 @@ from .errors import InputError, SimulationError
 from .io import checkpoint, write_text_atomic
 from .io.vtk import VtkSeries
 from .results import reaction
+from .rigid import rigid_reaction
 from .simulation import Simulation
 
 PROGRESS_SECONDS = 5.0
@@ -95,6 +96,8 @@ class _Series:
         self.header = ["step", "time_s"]
         self.header += [f"reaction_{r}_{a}_N" for r in self.reactions for a in axes]
         self.header += [f"probe_{n}_u{a}_m" for n, _ in self.probes for a in axes]
+        self.rigid = [rb.name for rb in m.rigid]
+        self.header += [f"rigid_{r}_force_{a}_N" for r in self.rigid for a in axes]
         self.rows: list[list[float]] = []
 
     def record(self) -> None:
@@ -104,6 +107,8 @@ class _Series:
             row += reaction(self.sim.model, s, r).tolist()
         for _, i in self.probes:
             row += s.u[i].tolist()
+        for r in self.rigid:  # the force the particles exert on each rigid body
+            row += rigid_reaction(self.sim.model, s, r).tolist()
         self.rows.append(row)
 
     def write(self) -> None:

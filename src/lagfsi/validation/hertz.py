@@ -40,16 +40,15 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..boundary import fixed
+from ..case import Case, builtin_case_dict
 from ..geometry import face_region
 from ..materials import STEEL, ElasticSolid
 from ..model import ModelBuilder, SolidOptions
 from ..rigid import (
     Prescribed,
     RigidContact,
-    RigidDisk,
     RigidSphere,
     contact_pressure,
-    semicircle_of_particles,
 )
 from ..simulation import Simulation
 from .hertz_plot import plot_fig3
@@ -105,16 +104,26 @@ def build_plate(
 ) -> Plate:
     """Plate of (2 nx_half + 1) x ny particles, bottom row fixed, a rigid disk of radius R
     touching the top at x = 0: ``disk`` "analytic" or "particles" (the paper's 25 particles)."""
-    b = ModelBuilder(2, dx)
-    b.add_box("plate", (2 * nx_half + 1, ny), material, origin=(-(nx_half + 0.5) * dx, 0.0))
-    b.add(fixed(face_region("base", 1, "min", 1, dx), 2))
     y_top = ny * dx
-    centre = (0.0, y_top + R)
-    shape = (
-        RigidDisk(centre, R) if disk == "analytic" else semicircle_of_particles(centre, R, 25, dx)
+    centre = [0.0, y_top + R]
+    case = builtin_case_dict("hertz")  # cases/hertz.toml with this plate, disk and material
+    case["simulation"]["dx"] = dx
+    case["materials"] = {"steel": {"E": material.E, "nu": material.nu, "rho": material.rho}}
+    case["bodies"][0]["shape"].update(
+        counts=[2 * nx_half + 1, ny], origin=[-(nx_half + 0.5) * dx, 0.0]
     )
-    b.add_rigid("disk", shape, Prescribed(), RigidContact(stiffness=kappa))
-    sim = Simulation(b.build(SolidOptions()), safety=SAFETY, log=None)
+    rigid = case["rigid_bodies"][0]
+    rigid["shape"] = (
+        {"type": "disk", "centre": centre, "radius": R}
+        if disk == "analytic"
+        else {"type": "particles", "size": dx,
+              "semicircle": {"centre": centre, "radius": R, "count": 25}}
+    )  # fmt: skip
+    rigid["contact"]["stiffness"] = kappa
+    rigid["motion"] = {"type": "prescribed"}  # held where it is; indent() sets d
+    case.pop("output", None)
+    model = Case.from_dict(case).build()
+    sim = Simulation(model, safety=case["simulation"]["safety"], log=None)
     return Plate(sim, dx, nx_half, ny, R, kappa, y_top, y_top - 0.5 * dx)
 
 
