@@ -100,3 +100,25 @@ def test_dynamic_cases_run_in_worker_threads(tmp_path):
         workers=2,
     )
     assert [r["status"] for r in rows] == ["finished", "finished"], rows
+
+
+def test_hertz_study_runs_the_paper_sweep_and_matches_a_direct_run(tmp_path):
+    """The R x d study of the paper's set-up (issue 9): 30 runs through Dask, each row equal to
+    the same case run on its own."""
+    from lagfsi.validation.hertz_study import INDENTATIONS, RADII, hertz_study
+
+    res = hertz_study(out_dir=str(tmp_path))
+    assert (
+        res.parameters["runs"] == len(RADII) * len(INDENTATIONS) and res.parameters["failed"] == 0
+    )
+    assert (tmp_path / "hertz_study.png").exists() and (
+        tmp_path / "hertz_study" / "results.csv"
+    ).exists()
+    base = tomllib.loads(open(CASES_DIR / "hertz.toml").read())
+    params = {
+        "rigid_bodies.0.shape.radius": 20.0,
+        "rigid_bodies.0.shape.centre.1": 22.5,
+        "rigid_bodies.0.motion.displacement.1": -30e-6,
+    }
+    single = run_case(Case.from_dict(apply(base, params)), str(tmp_path / "single"), quiet=True)
+    assert res.quantities["R=20.d=30um.P"].value == single["final"]["rigid_disk_force_y_N"]

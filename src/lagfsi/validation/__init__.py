@@ -10,6 +10,7 @@ from collections.abc import Callable
 from .bar import compression, shear, tension
 from .fluid import dambreak, hydrostatic, poiseuille
 from .hertz import hertz, hertz3d
+from .hertz_study import hertz_study
 from .patch import patch
 from .report import CaseResult, format_table
 
@@ -20,6 +21,7 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "patch": patch,
     "hertz": hertz,
     "hertz3d": hertz3d,
+    "hertz_study": hertz_study,
     "hydrostatic": hydrostatic,
     "dambreak": dambreak,
     "poiseuille": poiseuille,
