@@ -39,15 +39,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..boundary import fixed
 from ..case import Case, builtin_case_dict
-from ..geometry import face_region
 from ..materials import STEEL, ElasticSolid
-from ..model import ModelBuilder, SolidOptions
 from ..rigid import (
-    Prescribed,
-    RigidContact,
-    RigidSphere,
     contact_pressure,
 )
 from ..simulation import Simulation
@@ -256,12 +250,18 @@ def sphere_study(
     a0 = a_dx * dx
     n = math.ceil(size_a * a0 / dx)
     nz = math.ceil(size_a * a0 / dx + 0.5)
-    b = ModelBuilder(3, dx)
-    b.add_box("block", (2 * n + 1, 2 * n + 1, nz), STEEL, origin=(-(n + 0.5) * dx,) * 2 + (0.0,))
-    b.add(fixed(face_region("base", 2, "min", 1, dx), 3))
     z_top = nz * dx
-    b.add_rigid("sphere", RigidSphere((0.0, 0.0, z_top + R), R), Prescribed(), RigidContact(KAPPA))
-    sim = Simulation(b.build(SolidOptions()), safety=SAFETY, log=None)
+    case = builtin_case_dict("hertz3d")  # cases/hertz3d.toml with this study's sizes
+    case["simulation"].update(dx=dx, tol=TOL, safety=SAFETY)
+    case["bodies"][0]["shape"].update(
+        counts=[2 * n + 1, 2 * n + 1, nz], origin=[-(n + 0.5) * dx, -(n + 0.5) * dx, 0.0]
+    )
+    rb = case["rigid_bodies"][0]
+    rb["shape"].update(centre=[0.0, 0.0, z_top + R], radius=R)
+    rb["motion"] = {"type": "prescribed"}  # solve_static below holds it at each d
+    rb["contact"] = {"stiffness": KAPPA}
+    case.pop("output", None)
+    sim = Simulation(Case.from_dict(case).build(), safety=SAFETY, log=None)
     m, s = sim.model, sim.state
     depth = z_top - 0.5 * dx
     Es = e_star(STEEL)
