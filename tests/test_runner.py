@@ -96,6 +96,10 @@ def test_ctrl_c_writes_a_checkpoint_that_resumes_exactly(tmp_path, monkeypatch):
     _, a = _read_vtu(whole / "particles_00000300.vtu")
     _, b = _read_vtu(out / "particles_00000300.vtu")
     assert np.array_equal(a["displacement"], b["displacement"])
+    # the continued run kept the frames and series rows written before the interruption
+    files = [e.get("file") for e in ET.parse(out / "particles.pvd").getroot().iter("DataSet")]
+    assert files == [f"particles_{k:08d}.vtu" for k in (0, 100, 200, 300)]
+    assert (out / "series.csv").read_text() == (whole / "series.csv").read_text()
 
 
 def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):

@@ -152,6 +152,7 @@ def run_case(
     }
     if restart:
         checkpoint.restore(sim, checkpoint.load(restart))
+        _resume_outputs(series, vtk, sim.state.step, sim.state.t)
         log.info(f"restarted from {restart} at step {sim.state.step}, t = {sim.state.t:.6g} s")
     try:
         if spec.simulation.mode == "static":
@@ -338,6 +339,7 @@ def run_fluid_case(
     loop["next_time"] = out.every_time
     if restart:
         loop.update(fluid_checkpoint.restore(sim, fluid_checkpoint.load(restart), restart))
+        _resume_outputs(series, vtk, sim.state.step, sim.state.t)
         summary["restarted_from"] = {"file": restart, "step": sim.state.step, "t_s": sim.state.t}
         log.info(f"restarted from {restart} at step {sim.state.step}, t = {sim.state.t:.6g} s")
     last_out = [-1]
@@ -421,3 +423,29 @@ def run_fluid_case(
     _finish(out_dir, summary, sim, series, t0)
     log.info(f"done: {summary['status']}, {summary['wall_time_s']:.2f} s; output in {out_dir}")
     return summary
+
+
+def _resume_outputs(series, vtk, step: int, t: float) -> None:
+    """A restart into the folder of the run it continues keeps that run's series rows up to
+    the checkpoint's step and its frames up to its time: nothing written before is lost."""
+    import csv
+    import xml.etree.ElementTree as ET
+
+    if os.path.exists(series.path):
+        with open(series.path, newline="") as fh:
+            rows = list(csv.reader(fh))
+        if rows and rows[0] == series.header:
+            series.rows = [[float(v) for v in r] for r in rows[1:] if r and float(r[0]) <= step]
+    if vtk is not None:
+        index = os.path.join(vtk.folder, f"{vtk.name}.pvd")
+        if os.path.exists(index):
+            try:
+                sets = ET.parse(index).getroot().iter("DataSet")
+                vtk.entries = [
+                    (float(e.get("timestep")), e.get("file"))
+                    for e in sets
+                    if float(e.get("timestep")) <= t
+                    and os.path.exists(os.path.join(vtk.folder, e.get("file")))
+                ]
+            except ET.ParseError:
+                vtk.entries = []
