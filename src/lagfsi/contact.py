@@ -52,12 +52,40 @@ def contact_forces(x, size, stiffness, cand_offsets, cand_indices, bond_offsets,
     return touching.sum()
 
 
-class ContactList:
-    """Verlet candidate list for :func:`contact_forces` over solid particles."""
+@nb.njit(parallel=True, cache=True)
+def _drop_linked(offsets, indices, bond_offsets, bond_indices):
+    """The CSR list without the pairs that are bonded (they never need a contact check)."""
+    n = offsets.shape[0] - 1
+    keep = np.zeros(n, np.int64)
+    for i in nb.prange(n):
+        for k in range(offsets[i], offsets[i + 1]):
+            if not is_linked(bond_offsets, bond_indices, i, indices[k]):
+                keep[i] += 1
+    new_offsets = np.zeros(n + 1, np.int64)
+    for i in range(n):
+        new_offsets[i + 1] = new_offsets[i] + keep[i]
+    out = np.empty(new_offsets[n], np.int32)
+    for i in nb.prange(n):
+        p = new_offsets[i]
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            if not is_linked(bond_offsets, bond_indices, i, j):
+                out[p] = j
+                p += 1
+    return new_offsets, out
 
-    def __init__(self, size: Array, skin: float) -> None:
+
+class ContactList:
+    """Verlet candidate list for :func:`contact_forces` over solid particles.
+
+    With the bond CSR given, bonded pairs are dropped at each rebuild: inside a body almost
+    every candidate is bonded, and checking them every step was ~10 % of a step.
+    """
+
+    def __init__(self, size: Array, skin: float, bonds: tuple[Array, Array] | None = None) -> None:
         self.size = size
         self.skin = skin
+        self.bonds = bonds
         self.radius = float(size.max()) + skin
         self.x_built: Array | None = None
         self.offsets = np.zeros(1, np.int64)
@@ -71,6 +99,8 @@ class ContactList:
             if moved < (0.5 * self.skin) ** 2:
                 return
         self.offsets, self.indices = neighbor_csr(x, self.radius)
+        if self.bonds is not None:
+            self.offsets, self.indices = _drop_linked(self.offsets, self.indices, *self.bonds)
         self.x_built = x.copy()
         self.rebuilds += 1
 

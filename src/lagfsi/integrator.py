@@ -72,7 +72,9 @@ class ForceEvaluator:
     def __init__(self, model: Model) -> None:
         self.model = model
         self.strain = STRAIN_KINDS[model.options.strain]
-        self.contacts = ContactList(model.size, skin=0.5 * model.dx)
+        self.contacts = ContactList(
+            model.size, skin=0.5 * model.dx, bonds=(model.bond_offsets, model.bond_indices)
+        )
         self.constant_ext = np.zeros((model.n, model.dim))
         for load in model.loads:
             np.add.at(self.constant_ext, load.idx, load.force)
