@@ -42,10 +42,32 @@ def breakdown(plate, steps: int = 200) -> dict[str, float]:
     x = s.positions(m.X)
 
     def solid():
-        displacement_gradient(m.X, s.u, m.volume, m.bond_offsets, m.bond_indices, m.Kinv, m.h, s.H)
-        stress_times_kinv(s.H, m.Kinv, m.lam, m.G, fe.strain, s.P, s.A)
+        displacement_gradient(
+            m.X,
+            s.u,
+            m.volume,
+            m.bond_offsets,
+            m.bond_indices,
+            m.bond_weight,
+            m.Kinv,
+            m.E,
+            s.H,
+            s.P,
+        )
+        stress_times_kinv(
+            s.H,
+            m.Kinv,
+            m.lam,
+            m.G,
+            fe.strain,
+            m.hourglass_moment,
+            s.P,
+            m.options.hourglass,
+            s.P,
+            s.A,
+        )
         correspondence_forces(
-            m.X, s.u, m.volume, m.bond_offsets, m.bond_indices, s.H, s.A, m.E, m.h,
+            m.X, s.u, m.volume, m.bond_offsets, m.bond_indices, m.bond_weight, s.H, s.A, m.E,
             m.options.hourglass, s.f_int,
         )  # fmt: skip
 

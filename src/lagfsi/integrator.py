@@ -99,9 +99,9 @@ class ForceEvaluator:
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,
+                m.bond_weight,
                 m.Kinv,
                 m.E,
-                m.h,
                 state.H,
                 state.P,
             )
@@ -123,10 +123,10 @@ class ForceEvaluator:
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,
+                m.bond_weight,
                 state.H,
                 state.A,
                 m.E,
-                m.h,
                 m.options.hourglass,
                 state.f_int,
             )

@@ -27,7 +27,7 @@ from .geometry import Box, Region, fill
 from .kernels import CUBIC_SPLINE, kernel_w
 from .materials import ElasticSolid
 from .neighbors import neighbor_csr
-from .solid import STRAIN_KINDS, hourglass_tensor, pair_bond_constant
+from .solid import STRAIN_KINDS, bond_weights, hourglass_tensor, pair_bond_constant
 
 Array = np.ndarray
 SOLID_MODELS = ("correspondence", "pair_bond")
@@ -101,6 +101,7 @@ class Model:
     bond_indices: Array  # (M,) int32
     Kinv: Array  # (N, dim, dim) inverse reference shape tensor [1/m^2]
     hourglass_moment: Array  # (N, dim, dim) C_i of the hourglass energy (solid.hourglass_tensor)
+    bond_weight: Array  # (M,) kernel weight w_ij of each bond [1/m^dim] (solid.bond_weights)
     pair_c: Array  # (N,) calibrated bond constant; pair_bond only (else empty)
     pair_beta: float  # face-bond factor making the pair-bond lattice isotropic
     nu_pinned: float | None  # the Poisson ratio the pair-bond lattice is pinned to
@@ -278,6 +279,7 @@ class ModelBuilder:
         # by the pair-bond model too
         Kinv = shape_tensor_inverse(X, vol, offsets, indices, h)
         hourglass_moment = hourglass_tensor(X, vol, offsets, indices, E, h)
+        bond_weight = bond_weights(X, offsets, indices, h)
         pair_c = np.zeros(0)
         pair_beta = 1.0
         nu_pinned = None
@@ -321,6 +323,7 @@ class ModelBuilder:
             bond_indices=indices,
             Kinv=Kinv,
             hourglass_moment=hourglass_moment,
+            bond_weight=bond_weight,
             pair_c=pair_c,
             pair_beta=pair_beta,
             nu_pinned=nu_pinned,

@@ -27,9 +27,9 @@ def displacement_gradients(model: Model, state: State) -> Array:
         model.volume,
         model.bond_offsets,
         model.bond_indices,
+        model.bond_weight,
         model.Kinv,
         model.E,
-        model.h,
         H,
         moment,
     )
