@@ -37,39 +37,11 @@ def breakdown(plate, steps: int = 200) -> dict[str, float]:
         return (time.perf_counter() - t) / steps
 
     from lagfsi.contact import contact_forces
-    from lagfsi.solid import correspondence_forces, displacement_gradient, stress_times_kinv
 
     x = s.positions(m.X)
 
     def solid():
-        displacement_gradient(
-            m.X,
-            s.u,
-            m.volume,
-            m.bond_offsets,
-            m.bond_indices,
-            m.bond_weight,
-            m.Kinv,
-            m.E,
-            s.H,
-            s.P,
-        )
-        stress_times_kinv(
-            s.H,
-            m.Kinv,
-            m.lam,
-            m.G,
-            fe.strain,
-            m.hourglass_moment,
-            s.P,
-            m.options.hourglass,
-            s.P,
-            s.A,
-        )
-        correspondence_forces(
-            m.X, s.u, m.volume, m.bond_offsets, m.bond_indices, m.bond_weight, s.H, s.A, m.E,
-            m.options.hourglass, s.f_int,
-        )  # fmt: skip
+        fe.bonded_forces(s)  # gradient, stress, forces: the evaluator's own sequence
 
     def unlinked():
         contact_forces(

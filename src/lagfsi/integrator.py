@@ -87,9 +87,9 @@ class ForceEvaluator:
         self.points = np.zeros((model.n, model.dim))
         self.rigid_touching = np.zeros(len(model.rigid), np.int64)
 
-    def __call__(self, state: State) -> None:
+    def bonded_forces(self, state: State) -> None:
+        """The solid's internal forces between linked particles, into ``state.f_int``."""
         m = self.model
-        # 1. bonded (linked) particles: the solid's internal forces
         if m.options.model == "correspondence":
             # the hourglass moment M is gathered into P's slot, which the stress pass reads
             # before it writes the stress there
@@ -143,6 +143,11 @@ class ForceEvaluator:
                 m.h,
                 state.f_int,
             )
+
+    def __call__(self, state: State) -> None:
+        m = self.model
+        # 1. bonded (linked) particles: the solid's internal forces
+        self.bonded_forces(state)
         # 2. unlinked particles: repulsion on overlap only
         x = state.positions(m.X)
         self.contacts.update(x)
