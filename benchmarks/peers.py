@@ -11,8 +11,10 @@ the cubic spline's support at h = 1.5 dx, approach speed 0.059 c_s each). Fluid:
 h = 1.3 dx, PEC integrator, 4 boundary layers) at dx = 5 mm, with h and m reset to that dx
 (peers.md: the example keeps the stock dx's h and m otherwise), against lagfsi's dam break
 of the same 1 x 2 m column in a 4 x 4 m tank at the same dx (Wendland C2, h = 1.3 dx, c0 =
-10 sqrt(2 g 2 m), Adami walls, Antuono delta-SPH: lagfsi's default physics, one more pass
-than PySPH's). Updates count every particle the step computes on each side: PySPH's fluid and
+10 sqrt(2 g 2 m), Adami walls), twice: lagfsi with Molteni's delta-SPH (one pass) against
+PySPH's default (no density diffusion, one pass), and lagfsi's default Antuono delta-SPH (the
+renormalised density gradient: one more pass) against PySPH's ``--delta-sph`` (Marrone et al.
+2011: the same renormalised gradient, two more passes). Updates count every particle the step computes on each side: PySPH's fluid and
 boundary, lagfsi's fluid (its wall rows are extrapolated, not integrated). Both sides run
 alternately, each repeat; medians and their ratio are printed, with the machine load seen
 before each timing (a busy second core spoils 2-thread timings).
@@ -69,8 +71,12 @@ exec(compile(src, spec.origin, "exec"), {"__name__": "__main__", "__file__": spe
 DAMBREAK_DX = 0.005  # m: PySPH's dam_break_2d column (1 x 2 m) at 80,000 fluid particles
 
 
-def lagfsi_dambreak(steps: int, dx: float = DAMBREAK_DX) -> tuple[int, float]:
-    """PySPH's dam_break_2d geometry in lagfsi; return (fluid particles, loop seconds)."""
+def lagfsi_dambreak(
+    steps: int, dx: float = DAMBREAK_DX, diffusion: str = "antuono"
+) -> tuple[int, float]:
+    """PySPH's dam_break_2d geometry in lagfsi with delta-SPH ``diffusion`` ("antuono": with
+    the renormalised density gradient, one more pass; "molteni": none); return (fluid
+    particles, loop seconds)."""
     from lagfsi.fluid import Fluid, FluidOptions
     from lagfsi.fluid_sim import FluidBuilder, FluidSimulation
     from lagfsi.geometry import Box
@@ -80,7 +86,7 @@ def lagfsi_dambreak(steps: int, dx: float = DAMBREAK_DX) -> tuple[int, float]:
     b = FluidBuilder(2, dx, fluid, gravity=(0.0, -g))
     b.add_fluid(Box((0.0, 0.0), (1.0, 2.0)), pressure=lambda X: 1000.0 * g * (2.0 - X[:, 1]))
     b.add_tank((0.0, 0.0), (4.0, 4.0))
-    sim = FluidSimulation(b.build(FluidOptions(h_dx=1.3)), log=None)
+    sim = FluidSimulation(b.build(FluidOptions(h_dx=1.3, diffusion=diffusion)), log=None)
     sim.run(steps=5)  # compile / load the kernels, first neighbour lists
     t0 = time.perf_counter()
     sim.run(steps=steps)
@@ -127,10 +133,14 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
+    dam = ("--dx", str(DAMBREAK_DX))
     cases = {
         "elastic rings": (lagfsi_rings, "solid_mech.rings", ()),
-        "dam break, dx = 5 mm": (lagfsi_dambreak, "dam_break_2d", ("--dx", str(DAMBREAK_DX))),
-    }
+        "dam break, dx = 5 mm, lagfsi Molteni delta-SPH, PySPH none (its default)": (
+            lambda steps: lagfsi_dambreak(steps, diffusion="molteni"), "dam_break_2d", dam),
+        "dam break, dx = 5 mm, lagfsi Antuono delta-SPH, PySPH --delta-sph (Marrone)": (
+            lagfsi_dambreak, "dam_break_2d", (*dam, "--delta-sph")),
+    }  # fmt: skip
     rows = []
     for name, (ours_fn, example, extra) in cases.items():
         pysph_run(a.pysph, example, 5, extra)  # warm-up: PySPH compiles its kernels

@@ -44,8 +44,9 @@ import numba as nb
 import numpy as np
 
 from .errors import InputError, check_positive
-from .fluid import ETA2_ARTIFICIAL, ETA2_LAMINAR, periods, row_point, separation
+from .fluid import ETA2_ARTIFICIAL, ETA2_LAMINAR
 from .kernels import kernel_dwdr
+from .sph import periods, row_point, separation
 
 Array = np.ndarray
 
@@ -121,7 +122,7 @@ def wall_reaction(
     out,
 ):
     """Force [N] on the wall rows ``first``..N-1 from their fluid neighbours (rows < nf): the
-    negative of the wall terms of :func:`lagfsi.fluid.fluid_rates_kernel`, pair by pair, with
+    negative of the wall terms of :func:`lagfsi.sph.rates_kernel`, pair by pair, with
     the same arithmetic (x_fw from ``separation`` at the fluid row), so that the sum over the
     interface cancels the fluid's to round-off. ``out`` (N - first, dim).
 

@@ -18,16 +18,17 @@ import numba as nb
 import numpy as np
 
 from .errors import InputError, SimulationError
-from .fluid import (
-    DIFFUSION_KINDS,
-    density_gradient,
-    density_summation,
-    eos_fill,
-    fluid_rates_kernel,
-    volumes,
-)
+from .fluid import eos_fill, volumes
 from .fluid_model import FluidBuilder, FluidModel, FluidState
 from .neighbors import neighbor_csr, neighbor_csr_periodic
+from .sph import (
+    ANTUONO,
+    MOLTENI,
+    NO_DIFFUSION,
+    density_gradient_kernel,
+    density_summation_kernel,
+    rates_kernel,
+)
 from .walls import adami_wall_state, find_leaks, lj_wall_forces
 
 Array = np.ndarray
@@ -68,8 +69,7 @@ class VerletList:
     def needs_rebuild(self, state: FluidState) -> bool:
         if self.x_built is None or self.skin == 0.0:
             return True
-        d = state.x[: self.model.n_fluid] - self.x_built
-        return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
+        return _max_move2(state.x, self.x_built) >= (0.5 * self.skin) ** 2
 
     def update(self, state: FluidState, force: bool = False) -> bool:
         """Rebuild if needed (or ``force``); raises SimulationError on a leak. True if rebuilt."""
@@ -83,6 +83,9 @@ class VerletList:
             xf[:, per] = m.lower[per] + np.mod(xf[:, per] - m.lower[per], m.period[per])
         check_leaks(m, state)
         state.permute_fluid(_cell_order(state.x[:nf], state.x, self.radius))
+        # free the old list before the new one is built: the two together would be the run's
+        # memory peak (~150 B per particle each); a failed build leaves no stale list behind
+        self.offsets = self.indices = self.x_built = None
         if np.any(per):
             self.offsets, self.indices = neighbor_csr_periodic(
                 state.x, self.radius, m.lower, m.period
@@ -92,6 +95,18 @@ class VerletList:
         self.x_built = state.x[:nf].copy()
         self.rebuilds += 1
         return True
+
+
+@nb.njit(cache=True)
+def _max_move2(x, x_built):
+    """max_i |x_i - x_built_i|^2 [m^2] over the rows of ``x_built`` (no temporary array)."""
+    out = 0.0
+    for i in range(x_built.shape[0]):
+        s = 0.0
+        for d in range(x_built.shape[1]):
+            s += (x[i, d] - x_built[i, d]) ** 2
+        out = max(out, s)
+    return out
 
 
 def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
@@ -143,10 +158,11 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
     kind = o.kernel_kind
     rho0, K, gamma, p_b, eos_kind = f.eos_params
     continuity = o.density == "continuity"
+    dim, periodic = state.x.shape[1], bool(np.any(m.period > 0.0))  # compile-time in the kernels
     if not continuity:
-        density_summation(
-            nf, state.x, state.mass, off, ind, m.period, kind, m.h, m.walls_in_sph, state.rho
-        )
+        density_summation_kernel(dim, periodic)(
+            nf, state.x, state.mass, off, ind, m.period, kind, m.h, m.walls_in_sph, state.rho,
+        )  # fmt: skip
     eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, o.clamp_pressure)
     if m.walls_in_sph and m.n_wall:
         adami_wall_state(
@@ -157,17 +173,21 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
         # density (Adami et al. 2012 take wall volumes from the wall lattice): m_w = rho_w V_w
         np.multiply(state.rho[nf:], m.wall_volume, out=state.mass[nf:])
     volumes(state.mass, state.rho, state.p, state.work_vol, state.work_prho2)
-    antuono = continuity and o.delta > 0 and DIFFUSION_KINDS[o.diffusion] == 0
-    if antuono:
-        density_gradient(
-            nf, state.x, state.rho, state.work_vol, off, ind, m.period, kind, m.h, state.grad_rho
-        )
-    fluid_rates_kernel(
-        nf, state.x, state.v, state.vt_wall, state.rho, state.work_prho2, state.work_vol, state.mass,
-        off, ind, m.period,
-        kind, m.h, f.c0, o.alpha if o.artificial else 0.0, f.nu if o.laminar else 0.0,
-        o.delta if continuity else 0.0, DIFFUSION_KINDS[o.diffusion], state.grad_rho,
-        m.walls_in_sph, o.wall_viscosity == "no_slip", continuity, m.gravity, state.a, state.drho,
+    diffusion = NO_DIFFUSION
+    if continuity and o.delta > 0:
+        diffusion = ANTUONO if o.diffusion == "antuono" else MOLTENI
+    if diffusion == ANTUONO:
+        density_gradient_kernel(dim, periodic)(
+            nf, state.x, state.rho, state.work_vol, off, ind, m.period, kind, m.h, state.grad_rho,
+        )  # fmt: skip
+    rates = rates_kernel(
+        dim, periodic, kind, continuity, diffusion, o.artificial, o.laminar, m.walls_in_sph,
+        o.wall_viscosity == "no_slip",
+    )  # fmt: skip
+    rates(
+        nf, state.x, state.v, state.vt_wall, state.rho, state.work_prho2, state.work_vol,
+        state.mass, off, ind, m.period, m.h, f.c0, o.alpha, f.nu, o.delta, state.grad_rho,
+        m.gravity, state.a, state.drho,
     )  # fmt: skip
     if not m.walls_in_sph and m.n_wall:
         lj_wall_forces(nf, state.x, off, ind, m.period, m.lj_D, m.lj_r0, state.a)
@@ -210,20 +230,20 @@ def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:
             "dt": min(acoustic, viscous, force)}  # fmt: skip
 
 
-@nb.njit(cache=True)
+@nb.njit(parallel=True, cache=True)
 def _kick_drift(nf, x, v, rho, a, drho, dt):
     """v += dt/2 a, rho += dt/2 drho, x += dt v (fluid rows)."""
-    for i in range(nf):
+    for i in nb.prange(nf):
         for d in range(x.shape[1]):
             v[i, d] += 0.5 * dt * a[i, d]
             x[i, d] += dt * v[i, d]
         rho[i] += 0.5 * dt * drho[i]
 
 
-@nb.njit(cache=True)
+@nb.njit(parallel=True, cache=True)
 def _predict(nf, v, rho, a, drho, dt, v_save, rho_save):
     """Keep the half-step v, rho; predict v^{n+1} = v + dt/2 a, rho^{n+1} = rho + dt/2 drho."""
-    for i in range(nf):
+    for i in nb.prange(nf):
         for d in range(v.shape[1]):
             v_save[i, d] = v[i, d]
             v[i, d] += 0.5 * dt * a[i, d]
@@ -231,9 +251,10 @@ def _predict(nf, v, rho, a, drho, dt, v_save, rho_save):
         rho[i] += 0.5 * dt * drho[i]
 
 
-@nb.njit(cache=True)
+@nb.njit(parallel=True, cache=True)
 def _correct(nf, v, rho, a, drho, dt, v_save, rho_save):
-    for i in range(nf):
+    """v = v_half + dt/2 a, rho = rho_half + dt/2 drho (fluid rows)."""
+    for i in nb.prange(nf):
         for d in range(v.shape[1]):
             v[i, d] = v_save[i, d] + 0.5 * dt * a[i, d]
         rho[i] = rho_save[i] + 0.5 * dt * drho[i]

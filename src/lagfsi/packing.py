@@ -34,9 +34,9 @@ import numba as nb
 import numpy as np
 
 from .errors import InputError, check_positive
-from .fluid import row_point
 from .kernels import KERNELS, kernel_dwdr
 from .neighbors import neighbor_csr
+from .sph import row_point
 
 Array = np.ndarray
 

@@ -30,8 +30,9 @@ import math
 import numba as nb
 import numpy as np
 
-from .fluid import eos_density, periods, row_point, separation
+from .fluid import eos_density
 from .kernels import kernel_w
+from .sph import periods, row_point, separation
 
 Array = np.ndarray
 
