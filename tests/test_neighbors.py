@@ -89,3 +89,15 @@ def test_a_large_thin_ring_is_sparse_not_a_flown_particle():
     far[17] = [1000 * 3.0, 0.0]
     with pytest.raises(SimulationError, match="particle 17 .*left the domain"):
         neighbor_csr(far, 1.5 * dx)
+
+
+def test_max_move2_is_the_largest_squared_displacement():
+    from lagfsi.neighbors import max_move2
+
+    rng = np.random.default_rng(11)
+    x0 = rng.random((500, 3))
+    x = x0 + rng.normal(0, 1e-3, x0.shape)
+    assert max_move2(x, x0) == np.max(np.sum((x - x0) ** 2, axis=1))
+    # only the rows of x_built count (the fluid rows of a fluid + wall array)
+    x[-1] += 1.0
+    assert max_move2(x, x0[:-1]) < 1e-4

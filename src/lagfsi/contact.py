@@ -23,7 +23,7 @@ import numba as nb
 import numpy as np
 
 from .bonds import is_linked
-from .neighbors import neighbor_csr
+from .neighbors import max_move2, neighbor_csr
 
 Array = np.ndarray
 
@@ -94,10 +94,8 @@ class ContactList:
 
     def update(self, x: Array) -> None:
         """Rebuild the candidate list if any particle moved more than skin/2 since the last build."""
-        if self.x_built is not None:
-            moved = np.max(np.sum((x - self.x_built) ** 2, axis=1))
-            if moved < (0.5 * self.skin) ** 2:
-                return
+        if self.x_built is not None and max_move2(x, self.x_built) < (0.5 * self.skin) ** 2:
+            return
         self.offsets, self.indices = neighbor_csr(x, self.radius)
         if self.bonds is not None:
             self.offsets, self.indices = _drop_linked(self.offsets, self.indices, *self.bonds)

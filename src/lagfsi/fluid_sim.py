@@ -20,7 +20,7 @@ import numpy as np
 from .errors import InputError, SimulationError
 from .fluid import eos_fill, volumes
 from .fluid_model import FluidBuilder, FluidModel, FluidState
-from .neighbors import neighbor_csr, neighbor_csr_periodic
+from .neighbors import max_move2, neighbor_csr, neighbor_csr_periodic
 from .sph import (
     ANTUONO,
     MOLTENI,
@@ -69,7 +69,7 @@ class VerletList:
     def needs_rebuild(self, state: FluidState) -> bool:
         if self.x_built is None or self.skin == 0.0:
             return True
-        return _max_move2(state.x, self.x_built) >= (0.5 * self.skin) ** 2
+        return max_move2(state.x, self.x_built) >= (0.5 * self.skin) ** 2
 
     def update(self, state: FluidState, force: bool = False) -> bool:
         """Rebuild if needed (or ``force``); raises SimulationError on a leak. True if rebuilt."""
@@ -95,18 +95,6 @@ class VerletList:
         self.x_built = state.x[:nf].copy()
         self.rebuilds += 1
         return True
-
-
-@nb.njit(cache=True)
-def _max_move2(x, x_built):
-    """max_i |x_i - x_built_i|^2 [m^2] over the rows of ``x_built`` (no temporary array)."""
-    out = 0.0
-    for i in range(x_built.shape[0]):
-        s = 0.0
-        for d in range(x_built.shape[1]):
-            s += (x[i, d] - x_built[i, d]) ** 2
-        out = max(out, s)
-    return out
 
 
 def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:

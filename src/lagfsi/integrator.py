@@ -34,12 +34,12 @@ from . import rigid as rb
 from .contact import ContactList, contact_forces, rigid_contact_forces, rigid_reaction_sums
 from .errors import InputError
 from .model import Model
+from .pair_bond import pair_bond_forces
 from .solid import (
     STRAIN_KINDS,
     add_viscous_stress,
     correspondence_forces,
     displacement_gradient,
-    pair_bond_forces,
     stress_times_kinv,
 )
 from .state import State
@@ -78,6 +78,7 @@ class ForceEvaluator:
         self.contacts = ContactList(
             model.size, skin=0.5 * model.dx, bonds=(model.bond_offsets, model.bond_indices)
         )
+        self.k_contact = model.contact_stiffness  # (N,) [N/m], computed once
         self.constant_ext = np.zeros((model.n, model.dim))
         for load in model.loads:
             np.add.at(self.constant_ext, load.idx, load.force)
@@ -163,7 +164,7 @@ class ForceEvaluator:
         contact_forces(
             x,
             m.size,
-            m.contact_stiffness,
+            self.k_contact,
             self.contacts.offsets,
             self.contacts.indices,
             m.bond_offsets,

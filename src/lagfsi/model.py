@@ -27,12 +27,8 @@ from .geometry import Box, Region, fill
 from .kernels import CUBIC_SPLINE, kernel_w
 from .materials import ElasticSolid
 from .neighbors import neighbor_csr
-from .solid import (
-    STRAIN_KINDS,
-    hourglass_tensor,
-    pair_bond_constant,
-    weight_classes,
-)
+from .pair_bond import pair_bond_constant
+from .solid import STRAIN_KINDS, hourglass_tensor, weight_classes
 
 Array = np.ndarray
 SOLID_MODELS = ("correspondence", "pair_bond")

@@ -160,6 +160,19 @@ def neighbor_csr(x: Array, radius: float) -> tuple[Array, Array]:
     return _csr(x, coords, shape, order, start, float(radius))
 
 
+@nb.njit(cache=True)
+def max_move2(x: Array, x_built: Array) -> float:
+    """max_i |x_i - x_built_i|^2 [m^2] over the rows of ``x_built`` (N, dim), without the
+    temporaries of the NumPy form: the Verlet lists' rebuild test, every step."""
+    out = 0.0
+    for i in range(x_built.shape[0]):
+        s = 0.0
+        for d in range(x_built.shape[1]):
+            s += (x[i, d] - x_built[i, d]) ** 2
+        out = max(out, s)
+    return out
+
+
 def brute_force_csr(x: Array, radius: float) -> tuple[Array, Array]:
     """The O(N^2) oracle for :func:`neighbor_csr` (tests only)."""
     x = np.asarray(x, float)

@@ -11,7 +11,8 @@ import numpy as np
 
 from .integrator import constrained_mask
 from .model import Model
-from .solid import displacement_gradient, pair_bond_virial_stress
+from .pair_bond import pair_bond_virial_stress
+from .solid import displacement_gradient
 from .state import State
 
 Array = np.ndarray

@@ -24,10 +24,7 @@ S = lambda tr(E) I + 2 G E, P = F S: Hooke's law at small strain, objective unde
 so the forces conserve angular momentum. "linear": eps = sym(F) - I,
 sigma = lambda tr(eps) I + 2 G eps, P = sigma: exact Hooke, small rotations only.
 
-Paper-literal *pair-bond* model: a central spring per bond,
-f_i = sum_j V_i V_j c w_ij s_ij x_ij/|x_ij|, stretch s_ij = |x_ij|/|X_ij| - 1. Central forces
-obey the Cauchy relation lambda = G, so nu is pinned (1/4 in 3-D and plane strain, 1/3 in plane
-stress; validation.md §1) whatever c; c is calibrated so the model's E matches the material's.
+The paper-literal *pair-bond* model (central springs) is in :mod:`lagfsi.pair_bond`.
 
 All kernels gather: particle i writes only row i, and each pair term is computed with the
 same operations in both rows (bitwise f_ij = -f_ji). Units: X, u [m], V [m^3 or m^2 t],
@@ -36,10 +33,12 @@ moduli [Pa], forces [N].
 
 from __future__ import annotations
 
+import functools
+
 import numba as nb
 import numpy as np
 
-from .kernels import CUBIC_SPLINE, kernel_w, kernel_w_many
+from .kernels import CUBIC_SPLINE, kernel_w
 
 STRAIN_SVK = 0
 STRAIN_LINEAR = 1
@@ -126,66 +125,84 @@ def hourglass_tensor(X, volume, offsets, indices, E, h):
     return C
 
 
-@nb.njit(parallel=True, cache=True)
-def displacement_gradient(X, u, volume, offsets, indices, wtab, wcls, Kinv, E, H, M):
+def displacement_gradient(X, u, volume, offsets, indices, wtab, wcls, Kinv, E, H, M) -> None:
     """H_i = F_i - I = [sum_j V_j w_ij (u_j - u_i) (x) X_ij] K_i^-1 into ``H`` (N, dim, dim),
     and the hourglass moment M_i = sum_j V_j w_ij E_ij/|X_ij|^2 (u_j - u_i) (x) X_ij into ``M``.
 
     Summing displacement differences, not positions, keeps strains of 1e-9 exact in float64
-    (F - I would cancel to round-off). Accumulated in registers; the z terms vanish in 2-D.
+    (F - I would cancel to round-off). X, u (N, dim) [m]; volume (N,); bond CSR (offsets,
+    indices) with weights wtab[wcls[k]]; Kinv (N, dim, dim); E (N,) [Pa].
     """
-    n, dim = X.shape
+    _gradient_kernel(X.shape[1])(X, u, volume, offsets, indices, wtab, wcls, Kinv, E, H, M)
+
+
+@functools.cache
+def _gradient_kernel(dim: int):
+    """:func:`displacement_gradient` compiled for ``dim``: the z terms are not computed in 2-D
+    (a constant, not a test per bond), and row i's values are loaded once per row (loads inside
+    the bond loop are not hoisted: they may alias the outputs)."""
     three = dim == 3
-    for i in nb.prange(n):
-        m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
-        q00 = q01 = q02 = q10 = q11 = q12 = q20 = q21 = q22 = 0.0
-        for k in range(offsets[i], offsets[i + 1]):
-            j = indices[k]
-            d0 = X[j, 0] - X[i, 0]
-            d1 = X[j, 1] - X[i, 1]
-            d2 = X[j, 2] - X[i, 2] if three else 0.0
-            R2 = d0 * d0 + d1 * d1 + d2 * d2
-            w = wtab[wcls[k]] * volume[j]
-            g = w * 0.5 * (E[i] + E[j]) / R2
-            a0 = u[j, 0] - u[i, 0]
-            a1 = u[j, 1] - u[i, 1]
-            a2 = u[j, 2] - u[i, 2] if three else 0.0
-            m00 += w * a0 * d0
-            m01 += w * a0 * d1
-            m02 += w * a0 * d2
-            m10 += w * a1 * d0
-            m11 += w * a1 * d1
-            m12 += w * a1 * d2
-            m20 += w * a2 * d0
-            m21 += w * a2 * d1
-            m22 += w * a2 * d2
-            q00 += g * a0 * d0
-            q01 += g * a0 * d1
-            q02 += g * a0 * d2
-            q10 += g * a1 * d0
-            q11 += g * a1 * d1
-            q12 += g * a1 * d2
-            q20 += g * a2 * d0
-            q21 += g * a2 * d1
-            q22 += g * a2 * d2
-        for c in range(dim):
-            k0 = Kinv[i, 0, c]
-            k1 = Kinv[i, 1, c]
-            k2 = Kinv[i, 2, c] if three else 0.0
-            H[i, 0, c] = m00 * k0 + m01 * k1 + m02 * k2
-            H[i, 1, c] = m10 * k0 + m11 * k1 + m12 * k2
+
+    @nb.njit(parallel=True, cache=True)
+    def gradient(X, u, volume, offsets, indices, wtab, wcls, Kinv, E, H, M):
+        for i in nb.prange(X.shape[0]):
+            xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
+            ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
+            half_ei = 0.5 * E[i]
+            m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
+            q00 = q01 = q02 = q10 = q11 = q12 = q20 = q21 = q22 = 0.0
+            for k in range(offsets[i], offsets[i + 1]):
+                j = indices[k]
+                d0 = X[j, 0] - xi0
+                d1 = X[j, 1] - xi1
+                d2 = X[j, 2] - xi2 if three else 0.0
+                w = wtab[wcls[k]] * volume[j]
+                g = w * (half_ei + 0.5 * E[j]) / (d0 * d0 + d1 * d1 + d2 * d2)
+                a0 = u[j, 0] - ui0
+                a1 = u[j, 1] - ui1
+                m00 += w * a0 * d0
+                m01 += w * a0 * d1
+                m10 += w * a1 * d0
+                m11 += w * a1 * d1
+                q00 += g * a0 * d0
+                q01 += g * a0 * d1
+                q10 += g * a1 * d0
+                q11 += g * a1 * d1
+                if three:
+                    a2 = u[j, 2] - ui2
+                    m02 += w * a0 * d2
+                    m12 += w * a1 * d2
+                    m20 += w * a2 * d0
+                    m21 += w * a2 * d1
+                    m22 += w * a2 * d2
+                    q02 += g * a0 * d2
+                    q12 += g * a1 * d2
+                    q20 += g * a2 * d0
+                    q21 += g * a2 * d1
+                    q22 += g * a2 * d2
+            for c in range(dim):
+                k0 = Kinv[i, 0, c]
+                k1 = Kinv[i, 1, c]
+                if three:
+                    k2 = Kinv[i, 2, c]
+                    H[i, 0, c] = m00 * k0 + m01 * k1 + m02 * k2
+                    H[i, 1, c] = m10 * k0 + m11 * k1 + m12 * k2
+                    H[i, 2, c] = m20 * k0 + m21 * k1 + m22 * k2
+                else:
+                    H[i, 0, c] = m00 * k0 + m01 * k1
+                    H[i, 1, c] = m10 * k0 + m11 * k1
+            M[i, 0, 0] = q00
+            M[i, 0, 1] = q01
+            M[i, 1, 0] = q10
+            M[i, 1, 1] = q11
             if three:
-                H[i, 2, c] = m20 * k0 + m21 * k1 + m22 * k2
-        M[i, 0, 0] = q00
-        M[i, 0, 1] = q01
-        M[i, 1, 0] = q10
-        M[i, 1, 1] = q11
-        if three:
-            M[i, 0, 2] = q02
-            M[i, 1, 2] = q12
-            M[i, 2, 0] = q20
-            M[i, 2, 1] = q21
-            M[i, 2, 2] = q22
+                M[i, 0, 2] = q02
+                M[i, 1, 2] = q12
+                M[i, 2, 0] = q20
+                M[i, 2, 1] = q21
+                M[i, 2, 2] = q22
+
+    return gradient
 
 
 @nb.njit(cache=True, inline="always")
@@ -357,170 +374,63 @@ def add_viscous_stress(H, Hdot, Kinv, lam, G, eta, A):
                 A[i, a, k] += acc
 
 
-@nb.njit(parallel=True, cache=True)
-def correspondence_forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f):
+def correspondence_forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f) -> None:
     """Internal force f_i [N] (N, dim): -dW/dx_i of the elastic plus hourglass energy.
 
     Per bond: t = V_i V_j w (A_i + A_j) X_ij, and the direct hourglass term
-    -(alpha/2) c_ij (e_i + e_j), e = H X_ij - u_ij of each end, c_ij = V_i V_j w E_ij/|X_ij|^2.
+    -(alpha/2) c_ij (e_i + e_j), e = H X_ij - u_ij of each end, c_ij = V_i V_j w E_ij/|X_ij|^2;
+    together f_ij = [V_i V_j w (A_i + A_j) + hg (H_i + H_j)] X_ij - 2 hg u_ij with
+    hg = -(alpha/2) c_ij: one matrix-vector product per bond instead of four.
     """
-    n, dim = X.shape
+    _forces_kernel(X.shape[1])(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f)
+
+
+@functools.cache
+def _forces_kernel(dim: int):
+    """:func:`correspondence_forces` compiled for ``dim``, row i's values loaded once per row."""
     three = dim == 3
-    for i in nb.prange(n):
-        f0 = f1 = f2 = 0.0
-        for k in range(offsets[i], offsets[i + 1]):
-            j = indices[k]
-            X0 = X[j, 0] - X[i, 0]
-            X1 = X[j, 1] - X[i, 1]
-            X2 = X[j, 2] - X[i, 2] if three else 0.0
-            u0 = u[j, 0] - u[i, 0]
-            u1 = u[j, 1] - u[i, 1]
-            u2 = u[j, 2] - u[i, 2] if three else 0.0
-            R2 = X0 * X0 + X1 * X1 + X2 * X2
-            vvw = volume[i] * volume[j] * wtab[wcls[k]]
-            e0 = (H[i, 0, 0] * X0 + H[i, 0, 1] * X1 - u0) + (H[j, 0, 0] * X0 + H[j, 0, 1] * X1 - u0)
-            e1 = (H[i, 1, 0] * X0 + H[i, 1, 1] * X1 - u1) + (H[j, 1, 0] * X0 + H[j, 1, 1] * X1 - u1)
-            e2 = 0.0
+
+    @nb.njit(parallel=True, cache=True)
+    def forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f):
+        for i in nb.prange(X.shape[0]):
+            xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
+            ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
+            a00, a01, a02 = _row3(A, i, 0, three)
+            a10, a11, a12 = _row3(A, i, 1, three)
+            h00, h01, h02 = _row3(H, i, 0, three)
+            h10, h11, h12 = _row3(H, i, 1, three)
+            a20 = a21 = a22 = h20 = h21 = h22 = 0.0
             if three:
-                e0 += (H[i, 0, 2] + H[j, 0, 2]) * X2
-                e1 += (H[i, 1, 2] + H[j, 1, 2]) * X2
-                e2 = (H[i, 2, 0] * X0 + H[i, 2, 1] * X1 + H[i, 2, 2] * X2 - u2) + (
-                    H[j, 2, 0] * X0 + H[j, 2, 1] * X1 + H[j, 2, 2] * X2 - u2
-                )
-            hg = -0.25 * alpha * vvw * (E[i] + E[j]) / R2
-            t0 = (A[i, 0, 0] * X0 + A[i, 0, 1] * X1) + (A[j, 0, 0] * X0 + A[j, 0, 1] * X1)
-            t1 = (A[i, 1, 0] * X0 + A[i, 1, 1] * X1) + (A[j, 1, 0] * X0 + A[j, 1, 1] * X1)
+                a20, a21, a22 = _row3(A, i, 2, three)
+                h20, h21, h22 = _row3(H, i, 2, three)
+            vi = volume[i]
+            ei = E[i]
+            f0 = f1 = f2 = 0.0
+            for k in range(offsets[i], offsets[i + 1]):
+                j = indices[k]
+                X0 = X[j, 0] - xi0
+                X1 = X[j, 1] - xi1
+                X2 = X[j, 2] - xi2 if three else 0.0
+                vvw = vi * volume[j] * wtab[wcls[k]]
+                hg = -0.25 * alpha * vvw * (ei + E[j]) / (X0 * X0 + X1 * X1 + X2 * X2)
+                c00 = vvw * (a00 + A[j, 0, 0]) + hg * (h00 + H[j, 0, 0])
+                c01 = vvw * (a01 + A[j, 0, 1]) + hg * (h01 + H[j, 0, 1])
+                c10 = vvw * (a10 + A[j, 1, 0]) + hg * (h10 + H[j, 1, 0])
+                c11 = vvw * (a11 + A[j, 1, 1]) + hg * (h11 + H[j, 1, 1])
+                f0 += c00 * X0 + c01 * X1 - 2.0 * hg * (u[j, 0] - ui0)
+                f1 += c10 * X0 + c11 * X1 - 2.0 * hg * (u[j, 1] - ui1)
+                if three:
+                    c02 = vvw * (a02 + A[j, 0, 2]) + hg * (h02 + H[j, 0, 2])
+                    c12 = vvw * (a12 + A[j, 1, 2]) + hg * (h12 + H[j, 1, 2])
+                    c20 = vvw * (a20 + A[j, 2, 0]) + hg * (h20 + H[j, 2, 0])
+                    c21 = vvw * (a21 + A[j, 2, 1]) + hg * (h21 + H[j, 2, 1])
+                    c22 = vvw * (a22 + A[j, 2, 2]) + hg * (h22 + H[j, 2, 2])
+                    f0 += c02 * X2
+                    f1 += c12 * X2
+                    f2 += c20 * X0 + c21 * X1 + c22 * X2 - 2.0 * hg * (u[j, 2] - ui2)
+            f[i, 0] = f0
+            f[i, 1] = f1
             if three:
-                t0 += (A[i, 0, 2] + A[j, 0, 2]) * X2
-                t1 += (A[i, 1, 2] + A[j, 1, 2]) * X2
-                t2 = (A[i, 2, 0] * X0 + A[i, 2, 1] * X1 + A[i, 2, 2] * X2) + (
-                    A[j, 2, 0] * X0 + A[j, 2, 1] * X1 + A[j, 2, 2] * X2
-                )
-                f2 += vvw * t2 + hg * e2
-            f0 += vvw * t0 + hg * e0
-            f1 += vvw * t1 + hg * e1
-        f[i, 0] = f0
-        f[i, 1] = f1
-        if three:
-            f[i, 2] = f2
+                f[i, 2] = f2
 
-
-@nb.njit(cache=True, inline="always")
-def _stretch(X, u, i, j, R, r):
-    """Bond stretch s = r/R - 1 as (r^2 - R^2)/(R (r + R)), free of cancellation."""
-    xu = 0.0
-    uu = 0.0
-    for a in range(X.shape[1]):
-        du = u[j, a] - u[i, a]
-        xu += (X[j, a] - X[i, a]) * du
-        uu += du * du
-    return (2.0 * xu + uu) / (R * (r + R))
-
-
-@nb.njit(parallel=True, cache=True)
-def pair_bond_forces(X, u, volume, offsets, indices, c, beta, face2, h, f):
-    """Internal force f_i [N] (N, dim) of central bond springs.
-
-    ``c`` (N,) bond constant [Pa/m^dim... such that f is in N]; bonds shorter than
-    sqrt(face2) (the face neighbours) are scaled by ``beta`` to make the lattice isotropic.
-    """
-    n, dim = X.shape
-    for i in nb.prange(n):
-        fi0 = 0.0
-        fi1 = 0.0
-        fi2 = 0.0
-        for k in range(offsets[i], offsets[i + 1]):
-            j = indices[k]
-            R2 = 0.0
-            r2 = 0.0
-            for a in range(dim):
-                R2 += (X[j, a] - X[i, a]) ** 2
-                r2 += ((X[j, a] - X[i, a]) + (u[j, a] - u[i, a])) ** 2
-            R = np.sqrt(R2)
-            r = np.sqrt(r2)
-            s = _stretch(X, u, i, j, R, r)
-            k_ij = 0.5 * (c[i] + c[j]) * (beta if R2 < face2 else 1.0)
-            mag = volume[i] * volume[j] * k_ij * kernel_w(CUBIC_SPLINE, R, h, dim) * s / r
-            for a in range(dim):
-                v = mag * ((X[j, a] - X[i, a]) + (u[j, a] - u[i, a]))
-                if a == 0:
-                    fi0 += v
-                elif a == 1:
-                    fi1 += v
-                else:
-                    fi2 += v
-        f[i, 0] = fi0
-        f[i, 1] = fi1
-        if dim == 3:
-            f[i, 2] = fi2
-
-
-@nb.njit(parallel=True, cache=True)
-def pair_bond_virial_stress(X, u, volume, offsets, indices, c, beta, face2, h, sigma):
-    """Virial stress sigma_i = 1/(2 V_i) sum_j f_ij (x) x_ij [Pa], (N, dim, dim)."""
-    n, dim = X.shape
-    for i in nb.prange(n):
-        for a in range(dim):
-            for b in range(dim):
-                sigma[i, a, b] = 0.0
-        for k in range(offsets[i], offsets[i + 1]):
-            j = indices[k]
-            R2 = 0.0
-            r2 = 0.0
-            for a in range(dim):
-                R2 += (X[j, a] - X[i, a]) ** 2
-                r2 += ((X[j, a] - X[i, a]) + (u[j, a] - u[i, a])) ** 2
-            R = np.sqrt(R2)
-            r = np.sqrt(r2)
-            k_ij = 0.5 * (c[i] + c[j]) * (beta if R2 < face2 else 1.0)
-            mag = (
-                volume[j]
-                * k_ij
-                * kernel_w(CUBIC_SPLINE, R, h, dim)
-                * _stretch(X, u, i, j, R, r)
-                / r
-            )
-            for a in range(dim):
-                for b in range(dim):
-                    xa = (X[j, a] - X[i, a]) + (u[j, a] - u[i, a])
-                    xb = (X[j, b] - X[i, b]) + (u[j, b] - u[i, b])
-                    sigma[i, a, b] += 0.5 * mag * xa * xb
-
-
-def pair_bond_constant(
-    dim: int, plane: str, E: float, h: float, volume: float, dx: float, horizon: float
-) -> tuple[float, float, float]:
-    """Calibrate the pair-bond lattice: isotropic, with Young's modulus E.
-
-    For a complete family the linearised bond model has
-    C_abcd = (1/2) sum_j k_j V w_j R_j n_a n_b n_c n_d (energy density (1/4) sum_j k V w R s^2).
-    On a cubic lattice only the face bonds (R = dx, along an axis) add to C11 alone, so scaling
-    them by ``beta`` sets C11 = 3 C12 = 3 C44: the isotropic lattice, with lambda = G (Cauchy).
-    Then ``c`` scales all bonds so the model's E matches. Returns (c, beta, nu_model);
-    nu_model = 1/4 in 3-D and plane strain, 1/3 in plane stress.
-    """
-    r = int(np.ceil(horizon / dx))
-    grid = np.stack(np.meshgrid(*[np.arange(-r, r + 1)] * dim, indexing="ij"), -1).reshape(-1, dim)
-    vec = grid * dx
-    R = np.linalg.norm(vec, axis=1)
-    keep = (R > 0) & (R < horizon)
-    vec, R = vec[keep], R[keep]
-    w = kernel_w_many(CUBIC_SPLINE, R, h, dim)
-    nrm = vec / R[:, None]
-    face = R < 1.01 * dx
-    c11 = 0.5 * volume * w * R * nrm[:, 0] ** 4
-    c12 = 0.5 * volume * w * R * nrm[:, 0] ** 2 * nrm[:, 1] ** 2
-    beta = (3 * c12[~face].sum() - c11[~face].sum()) / c11[face].sum()
-    C11 = beta * c11[face].sum() + c11[~face].sum()
-    C12 = c12.sum()
-    if dim == 3:
-        E1 = (C11 - C12) * (C11 + 2 * C12) / (C11 + C12)
-        nu = C12 / (C11 + C12)
-    elif plane == "stress":
-        E1 = C11 - C12**2 / C11
-        nu = C12 / C11
-    else:  # plane strain: the 2-D moduli are the 3-D ones with eps_zz = 0
-        nu2 = C12 / C11
-        nu = nu2 / (1 + nu2)
-        E1 = (C11 - C12**2 / C11) * (1 - nu**2)
-    return E / E1, float(beta), float(nu)
+    return forces
