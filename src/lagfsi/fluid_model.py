@@ -117,7 +117,7 @@ class FluidState:
             vt_wall=model.wall_v.copy(),
             wall_acc=model.wall_a.copy(),
             mass=model.mass.copy(),
-            ids=np.arange(nf, dtype=np.int64),
+            ids=np.arange(nf, dtype=np.int32),  # each row's particle number
             **cls.work_arrays(nf, nf + nw, dim),
         )
 
@@ -153,9 +153,26 @@ class FluidState:
             if k not in self.WORK
         }
 
-    def snapshot(self) -> FluidState:
+    def snapshot(self, into: FluidState | None = None) -> FluidState:
         """A copy without the :attr:`WORK` arrays (empty there): what a rollback needs. The
-        rates of the last evaluation (a, drho) are kept, so :meth:`restored` continues exactly."""
+        rates of the last evaluation (a, drho) are kept, so :meth:`restored` continues exactly.
+
+        ``into``: an earlier snapshot of this state to overwrite in place (same shapes), so that
+        two snapshots never coexist: at ~90 bytes per particle that would be the run's peak.
+        """
+        if into is not None and all(
+            getattr(into, k).shape == v.shape
+            for k, v in self.__dict__.items()
+            if isinstance(v, np.ndarray) and k not in self.WORK
+        ):
+            for k, v in self.__dict__.items():
+                if k in self.WORK:
+                    continue
+                if isinstance(v, np.ndarray):
+                    np.copyto(getattr(into, k), v)
+                else:
+                    setattr(into, k, v)
+            return into
         empty = {k: np.zeros((0,) + getattr(self, k).shape[1:]) for k in self.WORK}
         return FluidState(**self._kept(), **empty)
 
@@ -170,7 +187,7 @@ class FluidState:
         for name in ("x", "v", "rho", "p", "mass"):
             arr = getattr(self, name)
             arr[:nf] = arr[:nf][order]
-        for name in ("a", "drho", "grad_rho", "ids"):
+        for name in ("a", "drho", "ids"):  # grad_rho is scratch: every evaluation rewrites it
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
 
     def fluid_fields(self) -> dict[str, Array]:
@@ -413,7 +430,7 @@ class FluidBuilder:
         if np.any(self.period > 0):
             off, idx = neighbor_csr_periodic(x, r, self.lower, self.period)
         else:
-            off, idx = neighbor_csr(x, r)
+            off, idx = neighbor_csr(x, r, cell=self.dx)  # a finer grid would be mostly empty
         if idx.size:
             i = int(np.repeat(np.arange(x.shape[0]), np.diff(off))[0])
             j = int(idx[0])

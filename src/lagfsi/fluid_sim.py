@@ -63,13 +63,16 @@ class VerletList:
         self.radius = 2.0 * model.h + self.skin
         self.offsets = np.zeros(1, np.int64)
         self.indices = np.zeros(0, np.int32)
-        self.x_built: Array | None = None
+        self.x_built: Array | None = None  # (n_fluid, dim) float32 positions at the last build
+        self.round_off = 0.0  # [m] bound on the rounding of x_built
         self.rebuilds = 0
 
     def needs_rebuild(self, state: FluidState) -> bool:
         if self.x_built is None or self.skin == 0.0:
             return True
-        return max_move2(state.x, self.x_built) >= (0.5 * self.skin) ** 2
+        # x_built is kept in float32 (8 bytes a particle less); its rounding, at most
+        # round_off per particle, comes off the allowed move
+        return max_move2(state.x, self.x_built) >= (0.5 * self.skin - self.round_off) ** 2
 
     def update(self, state: FluidState, force: bool = False) -> bool:
         """Rebuild if needed (or ``force``); raises SimulationError on a leak. True if rebuilt."""
@@ -81,20 +84,29 @@ class VerletList:
         if np.any(per):
             xf = state.x[:nf]
             xf[:, per] = m.lower[per] + np.mod(xf[:, per] - m.lower[per], m.period[per])
+        # free the old list first: with the re-sort's and the new list's arrays it would be the
+        # run's memory peak (~150 B per particle); a failed build leaves no stale list behind
+        self.offsets = self.indices = self.x_built = None
         check_leaks(m, state)
         state.permute_fluid(_cell_order(state.x[:nf], state.x, self.radius))
-        # free the old list before the new one is built: the two together would be the run's
-        # memory peak (~150 B per particle each); a failed build leaves no stale list behind
-        self.offsets = self.indices = self.x_built = None
         if np.any(per):
             self.offsets, self.indices = neighbor_csr_periodic(
                 state.x, self.radius, m.lower, m.period
             )
         else:
             self.offsets, self.indices = neighbor_csr(state.x, self.radius)
-        self.x_built = state.x[:nf].copy()
+        if self.indices.size < 2**31:  # int32 row starts: 4 bytes a particle less
+            self.offsets = self.offsets.astype(np.int32)
+        self.set_built(state.x[:nf])
         self.rebuilds += 1
         return True
+
+    def set_built(self, x_fluid: Array) -> None:
+        """Record the fluid positions (n_fluid, dim) [m] the list was built at, in float32."""
+        self.x_built = np.asarray(x_fluid).astype(np.float32)
+        # |x - float32(x)| <= |x| 2^-24 per axis; twice that, over dim axes, bounds it safely
+        dim = self.x_built.shape[1] if self.x_built.ndim == 2 else 1
+        self.round_off = float(np.abs(self.x_built).max(initial=0.0)) * 2.0**-23 * dim**0.5
 
 
 def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
@@ -281,26 +293,43 @@ def fluid_step(
     eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, model.options.clamp_pressure)
 
 
+@nb.njit(cache=True)
+def _first_bad_and_fastest(x, v, rho, nf):
+    """(first fluid row with a non-finite x, v or rho or rho <= 0, or -1; the fastest row;
+    its |v|^2), in one pass without temporaries."""
+    fastest = 0
+    v2max = 0.0
+    for i in range(nf):
+        s = 0.0
+        for d in range(x.shape[1]):
+            if not (math.isfinite(x[i, d]) and math.isfinite(v[i, d])):
+                return i, fastest, v2max
+            s += v[i, d] * v[i, d]
+        if not (math.isfinite(rho[i]) and rho[i] > 0.0):
+            return i, fastest, v2max
+        if s > v2max:
+            v2max = s
+            fastest = i
+    return -1, fastest, v2max
+
+
 def fluid_state_problem(model: FluidModel, state: FluidState, max_mach: float) -> str | None:
     """What is wrong with the fluid rows of ``state``, or None: a non-finite or non-positive
     value, or a particle faster than ``max_mach`` c0 (the weakly-compressible model broken)."""
     s, m = state, model
     nf = m.n_fluid
-    ok = np.all(np.isfinite(s.x[:nf]), axis=1) & np.all(np.isfinite(s.v[:nf]), axis=1)
-    ok &= np.isfinite(s.rho[:nf]) & (s.rho[:nf] > 0)
-    if not ok.all():
-        i = int(np.flatnonzero(~ok)[0])
+    i, i_fast, v2 = _first_bad_and_fastest(s.x, s.v, s.rho, nf)
+    if i >= 0:
         return (
             f"fluid particle {int(s.ids[i])} has a non-finite or non-positive state "
             f"(x = {s.x[i].tolist()}, rho = {s.rho[i]:.4g}) at t = {s.t:.6g} s (step "
             f"{s.step}); likely cause: the time step is too large or the flow too violent "
             "for c0"
         )
-    speed = np.sqrt(np.einsum("ij,ij->i", s.v[:nf], s.v[:nf]))
-    i = int(np.argmax(speed)) if nf else 0
-    if nf and speed[i] > max_mach * m.fluid.c0:
+    i, speed = i_fast, math.sqrt(v2)
+    if nf and speed > max_mach * m.fluid.c0:
         return (
-            f"fluid particle {int(s.ids[i])} at {s.x[i].tolist()} moves at {speed[i]:.4g} m/s "
+            f"fluid particle {int(s.ids[i])} at {s.x[i].tolist()} moves at {speed:.4g} m/s "
             f"> c0 = {m.fluid.c0:.4g} m/s at t = {s.t:.6g} s: the weakly-compressible model "
             "has broken down (c0 too small for the flow, or the run is unstable)"
         )
@@ -423,7 +452,7 @@ class FluidSimulation:
         problem = fluid_state_problem(self.model, self.state, self.MAX_MACH)
         if problem is not None:
             self._fail(problem)
-        self._good = self.state.snapshot()
+        self._good = self.state.snapshot(into=self._good)
 
     def _fail(self, message: str) -> None:
         self.state = self._good.restored()

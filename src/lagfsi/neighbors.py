@@ -48,51 +48,71 @@ def _check_grid(x: Array, shape: Array, cell: float) -> None:
     )
 
 
-def _cell_grid(x: Array, cell: float) -> tuple[Array, Array]:
-    """Integer cell coordinates (N, 3) and grid shape (3,) for points ``x`` (N, dim)."""
+def _cell_grid(x: Array, cell: float) -> tuple[Array, Array, Array]:
+    """The grid over points ``x`` (N, dim): lower corner (3,) [m], cell sizes (3,) [m] and shape
+    (3,); the third axis is a single cell in 2-D. Cells are found on the fly by
+    :func:`_cell_of` (no (N, 3) array of cell coordinates: the search's memory peak)."""
     if not np.all(np.isfinite(x)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(x), axis=1))[0])
         raise SimulationError(
             f"neighbour search: particle {bad} has a non-finite position {x[bad]}"
         )
-    lo = x.min(axis=0)
-    span = x.max(axis=0) - lo
+    dim = x.shape[1]
+    lo = np.zeros(3)
+    lo[:dim] = x.min(axis=0)
+    span = x.max(axis=0) - lo[:dim]
     shape = np.ones(3, np.int64)
-    shape[: x.shape[1]] = np.floor(span / cell).astype(np.int64) + 1
+    shape[:dim] = np.floor(span / cell).astype(np.int64) + 1
     _check_grid(x, shape, cell)
-    coords = np.zeros((x.shape[0], 3), np.int64)
-    coords[:, : x.shape[1]] = np.minimum(
-        np.floor((x - lo) / cell).astype(np.int64), shape[: x.shape[1]] - 1
-    )
-    return coords, shape
+    return lo, np.full(3, float(cell)), shape
+
+
+@nb.njit(cache=True, inline="always")
+def _cell_of(x, i, lo, cell, shape):
+    """Cell coordinates (3 ints) of particle i: floor((x - lo) / cell), the last cell holding
+    the points on the grid's upper edge; 0 along axes past x's dimension."""
+    c0 = min(int(np.floor((x[i, 0] - lo[0]) / cell[0])), shape[0] - 1)
+    c1 = min(int(np.floor((x[i, 1] - lo[1]) / cell[1])), shape[1] - 1)
+    c2 = 0
+    if x.shape[1] == 3:
+        c2 = min(int(np.floor((x[i, 2] - lo[2]) / cell[2])), shape[2] - 1)
+    return c0, c1, c2
 
 
 @nb.njit(cache=True)
-def _bin(coords: Array, shape: Array) -> tuple[Array, Array]:
-    """Counting sort of particles by linear cell id: (order (N,), cell_start (ncell+1,))."""
-    n = coords.shape[0]
+def _bin(x: Array, lo: Array, cell: Array, shape: Array) -> tuple[Array, Array]:
+    """Counting sort of particles by linear cell id: (order (N,) int32, cell_start (ncell+1,)).
+
+    The cell id is computed twice (count, then place) rather than stored, and the cells are
+    filled from their ends down, in ``start`` itself: no array but the two returned (a sparse
+    grid's cell array can outweigh the particles').
+    """
+    n = x.shape[0]
     ncell = shape[0] * shape[1] * shape[2]
-    cell_id = (coords[:, 0] * shape[1] + coords[:, 1]) * shape[2] + coords[:, 2]
     start = np.zeros(ncell + 1, np.int64)
     for i in range(n):
-        start[cell_id[i] + 1] += 1
+        c0, c1, c2 = _cell_of(x, i, lo, cell, shape)
+        start[(c0 * shape[1] + c1) * shape[2] + c2 + 1] += 1
     for c in range(ncell):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, np.int64)
-    for i in range(n):  # serial and in index order: the sort is stable
-        c = cell_id[i]
-        order[fill[c]] = i
-        fill[c] += 1
+        start[c + 1] += start[c]  # start[c + 1] = end of cell c
+    order = np.empty(n, np.int32)
+    for i in range(n - 1, -1, -1):  # serial, last particle first: each cell ends up ascending
+        c0, c1, c2 = _cell_of(x, i, lo, cell, shape)
+        c = (c0 * shape[1] + c1) * shape[2] + c2 + 1
+        start[c] -= 1
+        order[start[c]] = i
+    for c in range(ncell):  # now start[c + 1] = first of cell c: shift down by one
+        start[c] = start[c + 1]
+    start[ncell] = n
     return order, start
 
 
 @nb.njit(cache=True)
-def _visit(i, x, coords, shape, order, start, r2max, out, count_only, pos):
+def _visit(i, x, lo, cell, shape, order, start, r2max, out, count_only, pos):
     """Scan the 3^dim cells around particle i; count neighbours or write them from ``pos``."""
     dim = x.shape[1]
     n_found = 0
-    cx, cy, cz = coords[i, 0], coords[i, 1], coords[i, 2]
+    cx, cy, cz = _cell_of(x, i, lo, cell, shape)
     for ax in range(max(cx - 1, 0), min(cx + 2, shape[0])):
         for ay in range(max(cy - 1, 0), min(cy + 2, shape[1])):
             for az in range(max(cz - 1, 0), min(cz + 2, shape[2])):
@@ -125,39 +145,44 @@ def _sort_row(indices, lo, hi):
 
 
 @nb.njit(parallel=True, cache=True)
-def _csr(x, coords, shape, order, start, radius):
+def _csr(x, lo, cell, shape, order, start, radius):
+    """The CSR rows: a counting pass (each row's count in offsets[i + 1]), a prefix sum in
+    place, and a filling pass."""
     n = x.shape[0]
     r2max = radius * radius
-    counts = np.zeros(n, np.int64)
+    offsets = np.zeros(n + 1, np.int64)
     dummy = np.empty(0, np.int32)
     for i in nb.prange(n):
-        counts[i] = _visit(i, x, coords, shape, order, start, r2max, dummy, True, 0)
-    offsets = np.zeros(n + 1, np.int64)
+        offsets[i + 1] = _visit(i, x, lo, cell, shape, order, start, r2max, dummy, True, 0)
     for i in range(n):
-        offsets[i + 1] = offsets[i] + counts[i]
+        offsets[i + 1] += offsets[i]
     indices = np.empty(offsets[n], np.int32)
     for i in nb.prange(n):
-        lo = offsets[i]
-        _visit(i, x, coords, shape, order, start, r2max, indices, False, lo)
-        _sort_row(indices, lo, offsets[i + 1])
+        first = offsets[i]
+        _visit(i, x, lo, cell, shape, order, start, r2max, indices, False, first)
+        _sort_row(indices, first, offsets[i + 1])
     return offsets, indices
 
 
-def neighbor_csr(x: Array, radius: float) -> tuple[Array, Array]:
+def neighbor_csr(x: Array, radius: float, cell: float | None = None) -> tuple[Array, Array]:
     """All pairs closer than ``radius`` [m], as CSR ``(offsets (N+1,) int64, indices (M,) int32)``.
 
-    ``x``: positions [m], shape (N, dim), dim 2 or 3. Cost O(N) for bounded density.
+    ``x``: positions [m], shape (N, dim), dim 2 or 3. Cost O(N) for bounded density. ``cell``
+    [m] (>= radius, default radius): the grid's cell size; a search radius much below the
+    particle spacing is cheaper on cells of about the spacing (fewer, fuller cells).
     """
     x = np.ascontiguousarray(x, dtype=np.float64)
     if x.ndim != 2 or x.shape[1] not in (2, 3):
         raise InputError("positions", x.shape, "an array of shape (N, 2) or (N, 3)")
     if not (radius > 0.0 and np.isfinite(radius)):
         raise InputError("radius", radius, "a finite number > 0")
+    if cell is not None and not (cell >= radius and np.isfinite(cell)):
+        raise InputError("cell", cell, f"a finite cell size >= the radius {radius:g} m")
     if x.shape[0] == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int32)
-    coords, shape = _cell_grid(x, radius)
-    order, start = _bin(coords, shape)
-    return _csr(x, coords, shape, order, start, float(radius))
+    lo, cells, shape = _cell_grid(x, radius if cell is None else float(cell))
+    order, start = _bin(x, lo, cells, shape)
+    return _csr(x, lo, cells, shape, order, start, float(radius))
 
 
 @nb.njit(cache=True)
@@ -200,7 +225,8 @@ def minimum_image(d: Array, period: Array) -> Array:
 
 
 def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
-    """Cell coordinates (N, 3), grid shape (3,) and the wrapped positions for a periodic search.
+    """Grid lower corner (3,), cell sizes (3,), shape (3,) and the wrapped positions for a
+    periodic search.
 
     Along a periodic axis the box [lower, lower + period) is cut into floor(period/radius)
     cells (at least 3, so that the 3 cells around a particle are distinct); along the others
@@ -214,7 +240,8 @@ def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
     dim = x.shape[1]
     xw = x.copy()
     shape = np.ones(3, np.int64)
-    coords = np.zeros((x.shape[0], 3), np.int64)
+    lo = np.zeros(3)
+    cell = np.full(3, float(radius))
     for a in range(dim):
         if period[a] > 0.0:
             n_cells = int(np.floor(period[a] / radius))
@@ -225,37 +252,35 @@ def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
                     f"at least 3 search radii ({3 * radius:g} m)",
                 )
             xw[:, a] = lower[a] + np.mod(x[:, a] - lower[a], period[a])
-            cell = period[a] / n_cells
-            shape[a] = n_cells
-            coords[:, a] = np.minimum(np.floor((xw[:, a] - lower[a]) / cell), n_cells - 1)
+            lo[a], cell[a], shape[a] = lower[a], period[a] / n_cells, n_cells
         else:
-            lo = x[:, a].min()
-            shape[a] = int(np.floor((x[:, a].max() - lo) / radius)) + 1
-            coords[:, a] = np.minimum(np.floor((x[:, a] - lo) / radius), shape[a] - 1)
+            lo[a] = x[:, a].min()
+            shape[a] = int(np.floor((x[:, a].max() - lo[a]) / radius)) + 1
     _check_grid(xw, shape, radius)
-    return coords, shape, np.ascontiguousarray(xw)
+    return lo, cell, shape, np.ascontiguousarray(xw)
 
 
 @nb.njit(cache=True)
-def _visit_periodic(i, x, coords, shape, periodic, period, order, start, r2max, out, count, pos):
+def _visit_periodic(i, x, lo, cell, shape, periodic, period, order, start, r2max, out, count, pos):
     """As :func:`_visit`, with the cell index wrapped and the distance taken to the nearest image
     along the periodic axes."""
     dim = x.shape[1]
     n_found = 0
-    lo = np.empty(3, np.int64)
-    hi = np.empty(3, np.int64)
+    first = np.empty(3, np.int64)
+    last = np.empty(3, np.int64)
+    c = _cell_of(x, i, lo, cell, shape)
     for a in range(3):
         if periodic[a]:
-            lo[a], hi[a] = coords[i, a] - 1, coords[i, a] + 2
+            first[a], last[a] = c[a] - 1, c[a] + 2
         else:
-            lo[a], hi[a] = max(coords[i, a] - 1, 0), min(coords[i, a] + 2, shape[a])
-    for ax in range(lo[0], hi[0]):
+            first[a], last[a] = max(c[a] - 1, 0), min(c[a] + 2, shape[a])
+    for ax in range(first[0], last[0]):
         bx = ax % shape[0]
-        for ay in range(lo[1], hi[1]):
+        for ay in range(first[1], last[1]):
             by = ay % shape[1]
-            for az in range(lo[2], hi[2]):
-                c = (bx * shape[1] + by) * shape[2] + az % shape[2]
-                for k in range(start[c], start[c + 1]):
+            for az in range(first[2], last[2]):
+                cid = (bx * shape[1] + by) * shape[2] + az % shape[2]
+                for k in range(start[cid], start[cid + 1]):
                     j = order[k]
                     if j == i:
                         continue
@@ -273,25 +298,25 @@ def _visit_periodic(i, x, coords, shape, periodic, period, order, start, r2max, 
 
 
 @nb.njit(parallel=True, cache=True)
-def _csr_periodic(x, coords, shape, periodic, period, order, start, radius):
+def _csr_periodic(x, lo, cell, shape, periodic, period, order, start, radius):
+    """As :func:`_csr`, with :func:`_visit_periodic`."""
     n = x.shape[0]
     r2max = radius * radius
-    counts = np.zeros(n, np.int64)
+    offsets = np.zeros(n + 1, np.int64)
     dummy = np.empty(0, np.int32)
     for i in nb.prange(n):
-        counts[i] = _visit_periodic(
-            i, x, coords, shape, periodic, period, order, start, r2max, dummy, True, 0
+        offsets[i + 1] = _visit_periodic(
+            i, x, lo, cell, shape, periodic, period, order, start, r2max, dummy, True, 0
         )
-    offsets = np.zeros(n + 1, np.int64)
     for i in range(n):
-        offsets[i + 1] = offsets[i] + counts[i]
+        offsets[i + 1] += offsets[i]
     indices = np.empty(offsets[n], np.int32)
     for i in nb.prange(n):
-        lo = offsets[i]
+        first = offsets[i]
         _visit_periodic(
-            i, x, coords, shape, periodic, period, order, start, r2max, indices, False, lo
+            i, x, lo, cell, shape, periodic, period, order, start, r2max, indices, False, first
         )
-        _sort_row(indices, lo, offsets[i + 1])
+        _sort_row(indices, first, offsets[i + 1])
     return offsets, indices
 
 
@@ -319,11 +344,11 @@ def neighbor_csr_periodic(x: Array, radius: float, lower, period) -> tuple[Array
         raise InputError("period", period, f"{dim} box lengths >= 0 [m] (0: not periodic)")
     if x.shape[0] == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int32)
-    coords, shape, xw = _periodic_grid(x, float(radius), lower_a, period_a)
+    lo, cell, shape, xw = _periodic_grid(x, float(radius), lower_a, period_a)
     periodic = np.zeros(3, np.bool_)
     periodic[:dim] = period_a > 0.0
-    order, start = _bin(coords, shape)
-    return _csr_periodic(xw, coords, shape, periodic, period_a, order, start, float(radius))
+    order, start = _bin(xw, lo, cell, shape)
+    return _csr_periodic(xw, lo, cell, shape, periodic, period_a, order, start, float(radius))
 
 
 def brute_force_csr_periodic(x: Array, radius: float, period) -> tuple[Array, Array]:

@@ -96,7 +96,7 @@ def restore(sim, data: dict[str, np.ndarray], path: str = "checkpoint") -> dict[
         raise InputError("restart", path, "a checkpoint of this case (neighbour list)")
     nl = sim.nlist
     nl.offsets, nl.indices = np.ascontiguousarray(off), np.ascontiguousarray(ind)
-    nl.x_built = data["nlist.x_built"].copy()
+    nl.set_built(data["nlist.x_built"])
     nl.rebuilds = int(data["nlist.rebuilds"])
     sim.state = new
     if sim.fixed_dt is None:
