@@ -175,12 +175,18 @@ def hydrostatic(
             "steps": r["steps"],
             "run_s": r["wall_s"],
         }
+        # the paper's Lennard-Jones wall is shown beside the default (Adami) wall: its accuracy
+        # rows are info, as for the paper's other approaches (pair springs, lattice vessel,
+        # Hertz set-up); mass and leaks are judged for both
+        paper = wall == "lennard_jones"
+        shown = "the paper's eq. 7 wall, shown beside the default (info): " if paper else ""
         res.add(
             f"{wall}.p_L2",
             r["p_L2"],
             0.0,
-            0.01,
-            "L2 error of p against the exact compressible hydrostatic pressure, below the top 2h",
+            None if paper else 0.01,
+            shown + "L2 error of p against the exact compressible hydrostatic pressure, below "
+            "the top 2h",
         )
         res.add(
             f"{wall}.p_L2_vs_rho0_g_(H-y)",
@@ -201,8 +207,9 @@ def hydrostatic(
             f"{wall}.ke_end_over_peak",
             r["ke_end"] / r["ke_peak"],
             0.0,
-            0.05,
-            f"kinetic energy at the end / its peak during settling ({r['ke_peak']:.3g} J/m)",
+            None if paper else 0.05,
+            shown + f"kinetic energy at the end / its peak during settling ({r['ke_peak']:.3g} "
+            "J/m)",
         )
         res.add(
             f"{wall}.ke_free_max_over_peak",
