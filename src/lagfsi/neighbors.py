@@ -9,6 +9,8 @@ so the result is the same whatever the thread count. Reference: Hockney & Eastwo
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
@@ -71,11 +73,11 @@ def _cell_grid(x: Array, cell: float) -> tuple[Array, Array, Array]:
 def _cell_of(x, i, lo, cell, shape):
     """Cell coordinates (3 ints) of particle i: floor((x - lo) / cell), the last cell holding
     the points on the grid's upper edge; 0 along axes past x's dimension."""
-    c0 = min(int(np.floor((x[i, 0] - lo[0]) / cell[0])), shape[0] - 1)
-    c1 = min(int(np.floor((x[i, 1] - lo[1]) / cell[1])), shape[1] - 1)
-    c2 = 0
-    if x.shape[1] == 3:
-        c2 = min(int(np.floor((x[i, 2] - lo[2]) / cell[2])), shape[2] - 1)
+    # the third as one conditional expression: assigned in an if-block instead, it made the
+    # inlined function ~20x slower (numba 0.61-0.68)
+    c0 = min(int(math.floor((x[i, 0] - lo[0]) / cell[0])), shape[0] - 1)
+    c1 = min(int(math.floor((x[i, 1] - lo[1]) / cell[1])), shape[1] - 1)
+    c2 = min(int(math.floor((x[i, 2] - lo[2]) / cell[2])), shape[2] - 1) if x.shape[1] == 3 else 0
     return c0, c1, c2
 
 
@@ -88,17 +90,18 @@ def _bin(x: Array, lo: Array, cell: Array, shape: Array) -> tuple[Array, Array]:
     grid's cell array can outweigh the particles').
     """
     n = x.shape[0]
-    ncell = shape[0] * shape[1] * shape[2]
+    s0, s1, s2 = shape[0], shape[1], shape[2]
+    ncell = s0 * s1 * s2
     start = np.zeros(ncell + 1, np.int64)
     for i in range(n):
         c0, c1, c2 = _cell_of(x, i, lo, cell, shape)
-        start[(c0 * shape[1] + c1) * shape[2] + c2 + 1] += 1
+        start[(c0 * s1 + c1) * s2 + c2 + 1] += 1
     for c in range(ncell):
         start[c + 1] += start[c]  # start[c + 1] = end of cell c
     order = np.empty(n, np.int32)
     for i in range(n - 1, -1, -1):  # serial, last particle first: each cell ends up ascending
         c0, c1, c2 = _cell_of(x, i, lo, cell, shape)
-        c = (c0 * shape[1] + c1) * shape[2] + c2 + 1
+        c = (c0 * s1 + c1) * s2 + c2 + 1
         start[c] -= 1
         order[start[c]] = i
     for c in range(ncell):  # now start[c + 1] = first of cell c: shift down by one
