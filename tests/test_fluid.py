@@ -411,3 +411,17 @@ def test_3d_tank_walls_tile_the_shell_and_a_column_collapses():
     x = sim.fields()["x"]
     assert np.all(np.isfinite(x)) and x[:, 0].max() > 0.05  # from 0.035
     assert find_leaks(x, model.wall_shapes, 0.5 * model.dx)[0].size == 0
+
+
+def test_extremes_by_blocks_are_the_serial_maxima():
+    """The parallel (row-block) maxima equal NumPy's, argmax the first of equal maxima."""
+    from lagfsi.fluid_sim import _extremes
+
+    rng = np.random.default_rng(8)
+    for n in (1, 7, 1000, 20001):
+        v, a, rho = rng.normal(size=(n + 3, 2)), rng.normal(size=(n, 2)), rng.random(n + 3)
+        a[n // 2] = a[n // 3] = [9.0, 9.0]  # a tie: the lower row is the answer
+        a2 = np.sum(a * a, axis=1)
+        want = (np.max(np.sum(v[:n] ** 2, axis=1)), a2.max(), int(np.argmax(a2)), rho[:n].max())
+        assert _extremes(v, a, rho, n) == want
+    assert _extremes(np.zeros((2, 2)), np.zeros((0, 2)), np.ones(2), 0) == (0.0, 0.0, 0, 0.0)

@@ -20,7 +20,7 @@ import numpy as np
 from .errors import InputError, SimulationError
 from .fluid import eos_fill, volumes
 from .fluid_model import FluidBuilder, FluidModel, FluidState
-from .neighbors import max_move2, neighbor_csr, neighbor_csr_periodic
+from .neighbors import MAX_BLOCKS, max_move2, neighbor_csr, neighbor_csr_periodic
 from .sph import (
     ANTUONO,
     MOLTENI,
@@ -193,25 +193,35 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
         lj_wall_forces(nf, state.x, off, ind, m.period, m.lj_D, m.lj_r0, state.a)
 
 
-@nb.njit(cache=True)
+@nb.njit(parallel=True, cache=True)
 def _extremes(v, a, rho, nf):
-    """(max |v|^2, max |a|^2, argmax |a|^2, max rho) over the fluid rows."""
-    v2 = 0.0
-    a2 = 0.0
-    ia = 0
-    rmax = 0.0
-    for i in range(nf):
-        s = 0.0
-        t = 0.0
-        for d in range(v.shape[1]):
-            s += v[i, d] * v[i, d]
-            t += a[i, d] * a[i, d]
-        v2 = max(v2, s)
-        if t > a2:
-            a2 = t
-            ia = i
-        rmax = max(rmax, rho[i])
-    return v2, a2, ia, rmax
+    """(max |v|^2, max |a|^2, argmax |a|^2, max rho) over the fluid rows, by row blocks in
+    parallel; the first of equal maxima is taken, as a serial loop would."""
+    nb_ = MAX_BLOCKS
+    v2b = np.zeros(nb_)
+    a2b = np.zeros(nb_)
+    iab = np.zeros(nb_, np.int64)
+    rb = np.zeros(nb_)
+    for b in nb.prange(nb_):
+        v2 = a2 = rmax = 0.0
+        ia = b * nf // nb_
+        for i in range(b * nf // nb_, (b + 1) * nf // nb_):
+            s = 0.0
+            t = 0.0
+            for d in range(v.shape[1]):
+                s += v[i, d] * v[i, d]
+                t += a[i, d] * a[i, d]
+            v2 = max(v2, s)
+            if t > a2:
+                a2 = t
+                ia = i
+            rmax = max(rmax, rho[i])
+        v2b[b], a2b[b], iab[b], rb[b] = v2, a2, ia, rmax
+    k = 0
+    for b in range(1, nb_):
+        if a2b[b] > a2b[k]:
+            k = b
+    return v2b.max(), a2b[k], (iab[k] if a2b[k] > 0.0 else 0), rb.max()
 
 
 def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:

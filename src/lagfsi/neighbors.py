@@ -188,17 +188,25 @@ def neighbor_csr(x: Array, radius: float, cell: float | None = None) -> tuple[Ar
     return _csr(x, lo, cells, shape, order, start, float(radius))
 
 
-@nb.njit(cache=True)
+#: Row blocks of the parallel maxima (a maximum is exact in any order: thread-count free).
+MAX_BLOCKS = 64
+
+
+@nb.njit(parallel=True, cache=True)
 def max_move2(x: Array, x_built: Array) -> float:
     """max_i |x_i - x_built_i|^2 [m^2] over the rows of ``x_built`` (N, dim), without the
     temporaries of the NumPy form: the Verlet lists' rebuild test, every step."""
-    out = 0.0
-    for i in range(x_built.shape[0]):
-        s = 0.0
-        for d in range(x_built.shape[1]):
-            s += (x[i, d] - x_built[i, d]) ** 2
-        out = max(out, s)
-    return out
+    n = x_built.shape[0]
+    part = np.zeros(MAX_BLOCKS)
+    for b in nb.prange(MAX_BLOCKS):
+        out = 0.0
+        for i in range(b * n // MAX_BLOCKS, (b + 1) * n // MAX_BLOCKS):
+            s = 0.0
+            for d in range(x_built.shape[1]):
+                s += (x[i, d] - x_built[i, d]) ** 2
+            out = max(out, s)
+        part[b] = out
+    return part.max()
 
 
 def brute_force_csr(x: Array, radius: float) -> tuple[Array, Array]:

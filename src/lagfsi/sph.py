@@ -307,8 +307,8 @@ def rates_kernel(
                         u2 = (vi2 - vt_wall[w, 2]) if dim == 3 else 0.0
                     udx = u0 * d0 + u1 * d1 + u2 * d2
                     if artificial and udx < 0.0:
-                        mu = h * udx / (r2 + eta2)
-                        coef -= mj * (-alpha * c0 * mu / (0.5 * (rhoi + rhoj)))
+                        # -m_j Pi_ij with mu = h udx / (r^2 + eta^2): one division, not two
+                        coef += mj * alpha * c0 * h * udx / ((r2 + eta2) * 0.5 * (rhoi + rhoj))
                     if laminar:
                         lam = mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * f * r2 / (r2 + eta2l)
                         a0 += lam * u0
