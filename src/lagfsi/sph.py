@@ -30,10 +30,11 @@ EOS          linear or Tait, p(rho) (:mod:`lagfsi.fluid`).
 All kernels are gather loops over CSR rows whose entries are sorted ascending, so that fluid
 neighbours (indices < n_fluid) come before wall ones; each particle writes only its own slot.
 Each pair kernel is built by a factory for one ``dim`` (2 or 3) and ``periodic`` (any period
-> 0): numba compiles the two as constants, folding the 3-D and the minimum-image branches out
-of the pair loop, and 1/h and the kernel's normalisation are computed once per call. Both
-together make a pair loop 2-3x faster than one that tests them per pair (80k 2-D particles,
-the README's Benchmarks). Each version is compiled once and cached on disk (numba keys the
+> 0), the rates pass also for its kernel, diffusion, viscosity and walls: numba compiles these
+as constants and folds their branches out of the pair loop, and 1/h and the kernel's
+normalisation are computed once per call. Measured on 80k 2-D particles, one thread: the
+density-gradient pass 2.6x and the rates pass 1.7x faster than loops that test them per pair
+(the README's Benchmarks). Each version is compiled once and cached on disk (numba keys the
 cache on the closure's constants).
 SI units: positions m, velocities m/s, densities kg/m^3, pressures Pa, masses kg (per metre of
 depth in 2-D).
