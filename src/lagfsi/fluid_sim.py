@@ -105,7 +105,7 @@ class VerletList:
         """Record the fluid positions (n_fluid, dim) [m] the list was built at, in float32."""
         self.x_built = np.asarray(x_fluid).astype(np.float32)
         # |x - float32(x)| <= |x| 2^-24 per axis; twice that, over dim axes, bounds it safely
-        dim = self.x_built.shape[1] if self.x_built.ndim == 2 else 1
+        dim = self.x_built.shape[1]
         self.round_off = float(np.abs(self.x_built).max(initial=0.0)) * 2.0**-23 * dim**0.5
 
 
@@ -197,15 +197,15 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
 def _extremes(v, a, rho, nf):
     """(max |v|^2, max |a|^2, argmax |a|^2, max rho) over the fluid rows, by row blocks in
     parallel; the first of equal maxima is taken, as a serial loop would."""
-    nb_ = MAX_BLOCKS
-    v2b = np.zeros(nb_)
-    a2b = np.zeros(nb_)
-    iab = np.zeros(nb_, np.int64)
-    rb = np.zeros(nb_)
-    for b in nb.prange(nb_):
+    blocks = MAX_BLOCKS
+    v2b = np.zeros(blocks)
+    a2b = np.zeros(blocks)
+    iab = np.zeros(blocks, np.int64)
+    rb = np.zeros(blocks)
+    for b in nb.prange(blocks):
         v2 = a2 = rmax = 0.0
-        ia = b * nf // nb_
-        for i in range(b * nf // nb_, (b + 1) * nf // nb_):
+        ia = 0  # row 0 when every |a| is 0, as in a serial loop
+        for i in range(b * nf // blocks, (b + 1) * nf // blocks):
             s = 0.0
             t = 0.0
             for d in range(v.shape[1]):
@@ -218,10 +218,10 @@ def _extremes(v, a, rho, nf):
             rmax = max(rmax, rho[i])
         v2b[b], a2b[b], iab[b], rb[b] = v2, a2, ia, rmax
     k = 0
-    for b in range(1, nb_):
+    for b in range(1, blocks):
         if a2b[b] > a2b[k]:
             k = b
-    return v2b.max(), a2b[k], (iab[k] if a2b[k] > 0.0 else 0), rb.max()
+    return v2b.max(), a2b[k], iab[k], rb.max()
 
 
 def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:
