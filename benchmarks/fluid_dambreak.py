@@ -18,9 +18,11 @@ import time
 import numba
 import numpy as np
 
-from lagfsi.fluid import Fluid, FluidOptions
-from lagfsi.fluid_sim import FluidBuilder, FluidSimulation
-from lagfsi.geometry import Box
+from lagfsi.core.geometry import Box
+from lagfsi.fluid.liquid import Fluid
+from lagfsi.fluid.model import FluidBuilder
+from lagfsi.fluid.options import FluidOptions
+from lagfsi.fluid.simulation import FluidSimulation
 
 G = 9.81
 

@@ -22,7 +22,7 @@ import time
 import numba
 import numpy as np
 
-from lagfsi.integrator import Relaxation
+from lagfsi.solid.integrate import Relaxation
 from lagfsi.validation.hertz import INDENTATIONS, build_plate, resolved_study
 
 
@@ -39,7 +39,7 @@ def breakdown(plate, steps: int = 200) -> dict[str, float]:
             fn()
         return (time.perf_counter() - t) / steps
 
-    from lagfsi.contact import contact_forces
+    from lagfsi.solid.contact import contact_forces
 
     x = s.positions(m.X)
 

@@ -77,9 +77,11 @@ def lagfsi_dambreak(
     """PySPH's dam_break_2d geometry in lagfsi with delta-SPH ``diffusion`` ("antuono": with
     the renormalised density gradient, one more pass; "molteni": none); return (fluid
     particles, loop seconds)."""
-    from lagfsi.fluid import Fluid, FluidOptions
-    from lagfsi.fluid_sim import FluidBuilder, FluidSimulation
-    from lagfsi.geometry import Box
+    from lagfsi.core.geometry import Box
+    from lagfsi.fluid.liquid import Fluid
+    from lagfsi.fluid.model import FluidBuilder
+    from lagfsi.fluid.options import FluidOptions
+    from lagfsi.fluid.simulation import FluidSimulation
 
     g = 9.81
     fluid = Fluid(rho0=1000.0, c0=10 * np.sqrt(2 * g * 2.0))

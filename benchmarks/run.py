@@ -50,8 +50,8 @@ def solid(n, dim):
 def dambreak(n):
     import math
     from lagfsi.fluid import Fluid, FluidOptions
-    from lagfsi.fluid_sim import FluidBuilder, FluidSimulation
-    from lagfsi.geometry import Box
+    from lagfsi.fluid import FluidBuilder, FluidSimulation
+    from lagfsi.core import Box
     k = max(4, round(math.sqrt(n / 2)))
     dx, g = 1.0 / k, 9.81
     b = FluidBuilder(2, dx, Fluid(rho0=1000.0, c0=10 * math.sqrt(2 * g * 2.0)), gravity=(0.0, -g))

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from lagfsi.integrator import ForceEvaluator
-from lagfsi.materials import ElasticSolid
-from lagfsi.model import ModelBuilder, SolidOptions
-from lagfsi.state import State
+from lagfsi.solid.forces import ForceEvaluator
+from lagfsi.solid.material import ElasticSolid
+from lagfsi.solid.model import ModelBuilder, SolidOptions
+from lagfsi.solid.state import State
 
 STEELISH = ElasticSolid(E=200e9, nu=0.3, rho=7800.0, name="steelish")
 
@@ -32,3 +32,18 @@ def rotation(dim, angle):
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]) @ np.array(
         [[1, 0, 0], [0, c, -s], [0, s, c]]
     )
+
+
+def read_vtu(path):
+    """(points, {field: array}) of a .vtu file, read back with the VTK library itself."""
+    from vtk.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(str(path))
+    r.Update()
+    grid = r.GetOutput()
+    pd = grid.GetPointData()
+    return grid.GetNumberOfPoints(), {
+        pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())
+    }

@@ -2,7 +2,7 @@
 
 import os
 
-from lagfsi.sweep import _run_one
+from lagfsi.run.sweep import _run_one
 
 
 def die_once(case_data, folder, run_dir, params):

@@ -17,13 +17,31 @@ import os as _os
 # little here. Set OMP_WAIT_POLICY yourself (before importing lagfsi) to override.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from .boundary import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
+from .core.geometry import (
+    Annulus,
+    Box,
+    Disk,
+    Region,
+    all_region,
+    box_region,
+    face_region,
+    slab_region,
+)
 from .errors import InputError, SimulationError
-from .geometry import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
-from .materials import STEEL, ElasticSolid
-from .model import Model, ModelBuilder, SolidOptions
-from .results import reaction, section_average, strain, strain_energy, stress, von_mises
-from .rigid import (
+from .solid.conditions import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
+from .solid.material import STEEL, ElasticSolid
+from .solid.model import Model, ModelBuilder, SolidOptions
+from .solid.results import (
+    contact_pressure,
+    reaction,
+    rigid_reaction,
+    section_average,
+    strain,
+    strain_energy,
+    stress,
+    von_mises,
+)
+from .solid.rigid import (
     Free,
     HalfSpace,
     ParticleRigid,
@@ -33,11 +51,9 @@ from .rigid import (
     RigidCylinder,
     RigidDisk,
     RigidSphere,
-    contact_pressure,
-    rigid_reaction,
 )
-from .simulation import Simulation, StaticInfo
-from .state import State
+from .solid.simulation import Simulation, StaticInfo
+from .solid.state import State
 
 __version__ = "0.1.0"
 

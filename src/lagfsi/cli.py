@@ -37,8 +37,8 @@ def main() -> None:
 )
 def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -> None:
     """Run a case file (TOML): ParaView series, CSV series, checkpoints, log and summary."""
-    from .case import Case
-    from .runner import run_case
+    from .case.solid import Case
+    from .run.common import run_case
 
     out_dir = out_dir or os.path.join("out", os.path.splitext(os.path.basename(case_file))[0])
     try:
@@ -67,8 +67,8 @@ def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -
 @click.argument("case_file", type=click.Path(dir_okay=False))
 def info(case_file: str) -> None:
     """Print particle counts, time step, run-time and memory estimates, and the methods."""
-    from .case import Case
-    from .info import describe_case
+    from .case.solid import Case
+    from .run.info import describe_case
 
     try:
         click.echo(describe_case(Case.load(case_file)))
@@ -172,8 +172,8 @@ def sweep(
     resume: bool,
 ) -> None:
     """Run every combination of case-file values on Dask and write one results table."""
-    from .sweep import parse_set, read_table
-    from .sweep import sweep as run_sweep
+    from .run.sweep import parse_set, read_table
+    from .run.sweep import sweep as run_sweep
 
     name = os.path.splitext(os.path.basename(case_file))[0]
     out_dir = out_dir or os.path.join("out", f"sweep-{name}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..simulation import Simulation
+from ..solid.simulation import Simulation
 from .atomic import atomic_path
 
 FORMAT = 1

@@ -16,9 +16,9 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
-from ..model import Model
-from ..results import stress, von_mises
-from ..state import State
+from ..solid.model import Model
+from ..solid.results import stress, von_mises
+from ..solid.state import State
 from .atomic import atomic_path, write_text_atomic
 
 

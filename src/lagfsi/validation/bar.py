@@ -24,11 +24,11 @@ import warnings
 
 import numpy as np
 
-from ..case import Case, builtin_case_dict
-from ..materials import STEEL, ElasticSolid
-from ..model import SolidOptions
-from ..results import reaction, section_average, stress
-from ..simulation import Simulation
+from ..case.solid import Case, builtin_case_dict
+from ..solid.material import STEEL, ElasticSolid
+from ..solid.model import SolidOptions
+from ..solid.results import reaction, section_average, stress
+from ..solid.simulation import Simulation
 from .report import CaseResult
 
 PAPER_DX = 0.0234  # m

@@ -23,12 +23,12 @@ import time
 
 import numpy as np
 
-from ..case import Case, builtin_case_dict
+from ..case.solid import Case, builtin_case_dict
+from ..core.neighbors import neighbor_csr
 from ..errors import SimulationError
-from ..fluid import FluidOptions
-from ..fluid_sim import FluidSimulation
-from ..neighbors import neighbor_csr
-from ..walls import find_leaks
+from ..fluid.options import FluidOptions
+from ..fluid.simulation import FluidSimulation
+from ..fluid.walls import find_leaks
 from .report import CaseResult
 
 G = 9.81  # m/s^2

@@ -64,16 +64,17 @@ import time
 
 import numpy as np
 
-from .. import boundary as bcs
-from ..coupling import CouplingOptions
+from ..core.geometry import Box, Region, slab_region
 from ..errors import InputError, SimulationError, check_positive
-from ..fluid import WATER, FluidOptions
-from ..fluid_model import FluidBuilder, FluidModel
-from ..fsi import CoupledSimulation
-from ..geometry import Box, Region, slab_region
-from ..materials import ElasticSolid
-from ..model import Model, ModelBuilder, SolidOptions
-from ..simulation import Simulation
+from ..fluid.liquid import WATER
+from ..fluid.model import FluidBuilder, FluidModel
+from ..fluid.options import FluidOptions
+from ..fsi.coupling import CouplingOptions
+from ..fsi.simulation import CoupledSimulation
+from ..solid import conditions as bcs
+from ..solid.material import ElasticSolid
+from ..solid.model import Model, ModelBuilder, SolidOptions
+from ..solid.simulation import Simulation
 from .report import CaseResult
 
 Array = np.ndarray

@@ -53,13 +53,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..case import Case, builtin_case_dict
+from ..case.solid import Case, builtin_case_dict
 from ..errors import InputError
-from ..materials import STEEL, ElasticSolid
-from ..rigid import (
-    contact_pressure,
-)
-from ..simulation import Simulation
+from ..solid.material import STEEL, ElasticSolid
+from ..solid.results import contact_pressure
+from ..solid.simulation import Simulation
 from .hertz_plot import plot_fig3
 from .hertz_theory import (
     PAPER_FIGURES,

@@ -18,9 +18,9 @@ import os
 import tempfile
 import time
 
-from ..case import CASES_DIR
-from ..materials import STEEL
-from ..sweep import sweep
+from ..case.solid import CASES_DIR
+from ..run.sweep import sweep
+from ..solid.material import STEEL
 from .hertz_theory import e_star, load_2d, paper_recipe
 from .report import CaseResult
 

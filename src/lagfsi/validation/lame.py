@@ -49,13 +49,13 @@ import time
 
 import numpy as np
 
-from .. import boundary as bcs
+from ..core.geometry import Annulus, Disk, Region, fill
 from ..errors import InputError, check_finite, check_positive
-from ..geometry import Annulus, Disk, Region, fill
-from ..materials import STEEL, ElasticSolid
-from ..model import Model, ModelBuilder, SolidOptions
-from ..results import stress
-from ..simulation import Simulation
+from ..solid import conditions as bcs
+from ..solid.material import STEEL, ElasticSolid
+from ..solid.model import Model, ModelBuilder, SolidOptions
+from ..solid.results import stress
+from ..solid.simulation import Simulation
 from .report import CaseResult
 
 Array = np.ndarray

@@ -18,11 +18,11 @@ import time
 
 import numpy as np
 
-from ..case import Case, builtin_case_dict
-from ..materials import ElasticSolid
-from ..model import SolidOptions
-from ..results import stress
-from ..simulation import Simulation
+from ..case.solid import Case, builtin_case_dict
+from ..solid.material import ElasticSolid
+from ..solid.model import SolidOptions
+from ..solid.results import stress
+from ..solid.simulation import Simulation
 from .report import CaseResult
 
 MODES = ("3d", "strain", "stress")

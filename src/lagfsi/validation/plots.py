@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .report import CaseResult  # noqa: E402
+from .report import CaseResult
 
 
 def save_figure(fig, path: str, dpi: int = 110) -> str:

@@ -38,13 +38,14 @@ import time
 
 import numpy as np
 
-from ..coupling import CouplingOptions
-from ..fluid import WATER, FluidOptions
-from ..fluid_model import FluidBuilder
-from ..fsi import CoupledSimulation
-from ..geometry import Disk
-from ..model import SolidOptions
-from ..packing import pack_fluid_points
+from ..core.geometry import Disk
+from ..fluid.liquid import WATER
+from ..fluid.model import FluidBuilder
+from ..fluid.options import FluidOptions
+from ..fluid.packing import pack_fluid_points
+from ..fsi.coupling import CouplingOptions
+from ..fsi.simulation import CoupledSimulation
+from ..solid.model import SolidOptions
 from .lame import (
     PAPER_DX,
     PAPER_N_INNER,

@@ -1,0 +1,251 @@
+"""Walls for the SPH fluid: Adami wall particles, the paper's Lennard-Jones wall, leak detection.
+
+**Adami, Hu & Adams 2012** (J. Comput. Phys. 231:7057, eqs. 22-28): fixed wall particles w,
+several layers deep (as deep as the kernel support), take part in the fluid's SPH sums with a
+pressure extrapolated from the fluid particles f around them,
+
+    p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f (x_w - x_f) W_wf ] / sum_f W_wf,
+
+a density from the inverse EOS, rho_w = rho(p_w), and, for no slip, the velocity
+v~_w = 2 v_w - sum_f v_f W_wf / sum_f W_wf in the viscous terms (free slip omits them).
+A wall particle with no fluid neighbour gets p_w = p_background and v~_w = v_w.
+
+**Lennard-Jones wall** (seed eq. 7; Monaghan 1994, J. Comput. Phys. 110:399): wall particles
+are not SPH particles; a fluid particle i closer than r0 to a wall particle w is pushed off it
+with the acceleration
+
+    a_i = D [ (r0/r)^12 - (r0/r)^4 ] x_iw / r^2,    r = |x_iw| < r0   (0 beyond r0),
+
+D [m^2/s^2] "proportional to the velocity squared" (default c0^2), r0 the wall spacing.
+
+**Wall guard** (with Adami walls; FluidOptions.wall_guard): a fluid particle i closer than
+r_g = sqrt(dim) dx / 2 to a fixed wall particle w is pushed off it with
+
+    a_i += [ omega^2 (r_g - r) + omega max(0, -(v_i - v_w) . n) ] n,   n = x_iw / r,
+    omega = c0 / h.
+
+r_g is the distance from the centre of a gap of the wall lattice, on the wall's face, to its
+nearest wall particles: a particle that reaches the face anywhere is caught, while the fluid's
+first row (dx from the wall's first row) stays out of reach. Why it is needed: where the fluid
+rows are disordered (a pool formed by a splash), a particle can settle into a gap between two
+wall particles, and as it sinks towards their level the extrapolated wall pressure's push
+on it peaks (~200 m/s^2 under a 7 cm pool, 0.3 dx past the face) and then falls, as the
+nearest wall particles' pushes turn sideways (tests/test_wall_guard.py). Without the guard
+one such particle sank dx/2 past the face in the elastic gate run (`lagfsi validate gate`,
+t = 0.335 s, 7 cm under water); with it the deepest fluid particle of that run after
+t = 0.2 s stays 0.006 dx past the face. In the dam break (a / dx = 25, to T = 3)
+the front's tip reaches 0.50 dx from a wall particle without it, 0.65 dx with it (it acts in
+71 of 3039 steps, on one particle; Z moves by < 1e-3). The spring is as stiff as the
+fluid's own sound speed makes it over one smoothing length: holding that particle's share of
+the pool needs ~0.004 dx of overlap, and a particle that hits at 0.1 c0 stops within 0.15 dx.
+With the acoustic step dt = cfl h / c0, omega dt = cfl <= 0.5 per contact, inside the
+explicit limit of 2 for the up to 2^(dim-1) contacts of a gap. The damping term (half of
+critical) acts on approach only.
+
+**Leaks**: a fluid particle deeper than dx/2 inside the material of the walls (past the first
+layer of wall particles) has crossed the wall. :func:`find_leaks` lists them; the simulation
+stops on the first one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from ..core.kernels import kernel_w
+from ..core.pairs import periods, row_point, separation
+from .liquid import eos_density
+
+Array = np.ndarray
+
+LJ_M = 12  # the paper's exponents (eq. 7)
+LJ_N = 4
+
+
+@nb.njit(parallel=True, cache=True)
+def adami_wall_state(
+    nf,
+    x,
+    v,
+    rho,
+    p,
+    offsets,
+    indices,
+    period,
+    kind,
+    h,
+    gravity,
+    wall_acc,
+    no_slip,
+    rho0,
+    K,
+    gamma,
+    p_b,
+    eos_kind,
+    vt_wall,
+):
+    """Fill the wall rows (index >= nf) of ``p`` [Pa] and ``rho`` [kg/m^3], and ``vt_wall``
+    (N - nf, dim) [m/s], from the fluid around each wall particle (module docstring).
+
+    ``v`` wall rows hold the walls' own velocities, ``wall_acc`` (N - nf, dim) their
+    accelerations [m/s^2]; ``gravity`` (dim,) the body-force acceleration.
+    """
+    n, dim = x.shape
+    r2max = 4.0 * h * h
+    p0, p1, p2 = periods(period, dim)
+    for w in nb.prange(n - nf):
+        i = nf + w
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        sw = 0.0
+        sp = 0.0
+        s0 = s1 = s2 = 0.0
+        q0 = q1 = q2 = 0.0
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            if j >= nf:
+                break  # sorted rows: the rest are walls
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= r2max:
+                continue
+            wk = kernel_w(kind, math.sqrt(r2), h, dim)
+            sw += wk
+            sp += p[j] * wk
+            rw = rho[j] * wk
+            s0 += rw * d0
+            s1 += rw * d1
+            s2 += rw * d2
+            q0 += v[j, 0] * wk
+            q1 += v[j, 1] * wk
+            if dim == 3:
+                q2 += v[j, 2] * wk
+        if sw > 0.0:
+            ga = (gravity[0] - wall_acc[w, 0]) * s0 + (gravity[1] - wall_acc[w, 1]) * s1
+            if dim == 3:
+                ga += (gravity[2] - wall_acc[w, 2]) * s2
+            pw = (sp + ga) / sw
+            q0 /= sw
+            q1 /= sw
+            q2 /= sw
+        else:
+            pw = p_b
+            q0 = v[i, 0]
+            q1 = v[i, 1]
+            q2 = v[i, 2] if dim == 3 else 0.0
+        p[i] = pw
+        rho[i] = eos_density(pw, rho0, K, gamma, p_b, eos_kind)
+        if no_slip:
+            vt_wall[w, 0] = 2.0 * v[i, 0] - q0
+            vt_wall[w, 1] = 2.0 * v[i, 1] - q1
+            if dim == 3:
+                vt_wall[w, 2] = 2.0 * v[i, 2] - q2
+        else:
+            for a in range(dim):
+                vt_wall[w, a] = v[i, a]
+
+
+@nb.njit(cache=True, inline="always")
+def lj_factor(r2: float, r0: float, D: float) -> float:
+    """D [(r0/r)^12 - (r0/r)^4] / r^2 [1/s^2]: times x_iw gives eq. 7's acceleration."""
+    if r2 >= r0 * r0 or r2 == 0.0:
+        return 0.0
+    q2 = r0 * r0 / r2
+    q4 = q2 * q2
+    return D * (q4 * q4 * q4 - q4) / r2
+
+
+@nb.njit(parallel=True, cache=True)
+def lj_wall_forces(nf, x, offsets, indices, period, D, r0, dvdt):
+    """Add the Lennard-Jones wall acceleration (module docstring) to ``dvdt`` (nf, dim) [m/s^2].
+
+    Rows are sorted ascending, so the wall neighbours (index >= nf) are read from the row's end.
+    """
+    dim = x.shape[1]
+    p0, p1, p2 = periods(period, dim)
+    for i in nb.prange(nf):
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        a0 = a1 = a2 = 0.0
+        for k in range(offsets[i + 1] - 1, offsets[i] - 1, -1):
+            j = indices[k]
+            if j < nf:
+                break
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            fac = lj_factor(d0 * d0 + d1 * d1 + d2 * d2, r0, D)
+            a0 += fac * d0
+            a1 += fac * d1
+            a2 += fac * d2
+        dvdt[i, 0] += a0
+        dvdt[i, 1] += a1
+        if dim == 3:
+            dvdt[i, 2] += a2
+
+
+@nb.njit(parallel=True, cache=True)
+def wall_guard_forces(nf, end, x, v, offsets, indices, period, r_guard, omega, dvdt):
+    """Add the wall guard's acceleration (module docstring) to ``dvdt`` (nf, dim) [m/s^2].
+
+    Guarded rows: the wall rows nf <= j < ``end`` (the fixed walls; an FSI solid's rows come
+    after them and are not guarded). ``r_guard`` [m], ``omega`` [1/s]; x, v (N, dim) [m, m/s].
+    Rows are sorted ascending, so the wall neighbours are read from the row's end.
+    """
+    dim = x.shape[1]
+    p0, p1, p2 = periods(period, dim)
+    rg2 = r_guard * r_guard
+    w2 = omega * omega
+    for i in nb.prange(nf):
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        a0 = a1 = a2 = 0.0
+        for k in range(offsets[i + 1] - 1, offsets[i] - 1, -1):
+            j = indices[k]
+            if j < nf:
+                break
+            if j >= end:
+                continue
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= rg2 or r2 == 0.0:
+                continue
+            r = math.sqrt(r2)
+            u0 = v[i, 0] - v[j, 0]
+            u1 = v[i, 1] - v[j, 1]
+            u2 = (v[i, 2] - v[j, 2]) if dim == 3 else 0.0
+            approach = -(u0 * d0 + u1 * d1 + u2 * d2) / r
+            mag = (w2 * (r_guard - r) + omega * max(approach, 0.0)) / r
+            a0 += mag * d0
+            a1 += mag * d1
+            a2 += mag * d2
+        dvdt[i, 0] += a0
+        dvdt[i, 1] += a1
+        if dim == 3:
+            dvdt[i, 2] += a2
+
+
+def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array, Array]:
+    """Fluid particles that have crossed into a wall: (particle indices (k,), shape index (k,)).
+
+    ``x_fluid`` (n, dim) [m]; ``shapes`` the walls' geometry shapes (``contains``). A particle
+    counts when it, and the 2 dim points ``depth`` [m] away from it along each axis, all lie in
+    the walls' material (the union of the shapes): it is at least ``depth`` past a wall face.
+    With ``depth`` = dx/2 that is past the first layer of wall-particle centres, where no
+    fluid particle sits in a sound run (an impact may push one closer to a face than dx/2).
+    """
+    n, dim = x_fluid.shape
+    hits = np.full(n, -1, np.int64)
+    for s, shape in enumerate(shapes):
+        inside = shape.contains(x_fluid) & (hits < 0)
+        hits[inside] = s
+    idx = np.flatnonzero(hits >= 0)
+    if depth > 0.0 and idx.size:
+        deep = np.ones(idx.size, bool)
+        for a in range(dim):
+            for sign in (-1.0, 1.0):
+                probe = x_fluid[idx].copy()
+                probe[:, a] += sign * depth
+                in_any = np.zeros(idx.size, bool)
+                for shape in shapes:
+                    in_any |= shape.contains(probe)
+                deep &= in_any
+        idx = idx[deep]
+    return idx, hits[idx]

@@ -1,0 +1,232 @@
+"""The fluid–solid interface: the forces between SPH fluid and solid particles, and leaks.
+
+Two methods (:class:`CouplingOptions` ``method``); both give every fluid–solid pair a force
+and its exact opposite, so the total momentum of fluid plus solid is conserved to round-off.
+
+**"wall"** (the default): the solid's particles are moving wall particles of the fluid
+(Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057; for FSI: Zhang, Rezavand & Hu 2021,
+J. Comput. Phys. 429:110028). Each takes the pressure extrapolated from the fluid around it,
+p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf (a_w its own
+acceleration), a density rho(p_w) from the EOS and a fluid-like mass rho0 dx^dim, and enters
+the fluid's continuity and momentum sums (:mod:`lagfsi.fluid`). The force on solid particle w
+is the opposite of what it exerts on its fluid neighbours f,
+
+    F_w = + sum_f m_f m_w [(p_f/rho_f^2 + p_w/rho_w^2) + Pi_fw] grad_f W_fw   (- viscous),
+
+so a uniform pressure p pushes on a flat face with p per unit area (the kernel's half-space
+integral of grad W is 1/2 on each side, and the two pressure terms add).
+
+**"repulsive"** (the paper's §3): the solid is not part of the fluid's sums; a fluid particle f
+closer than r0 = dx to a solid particle s (the distance at which their cubes touch) is pushed
+off it with the force "needed to stop it crossing the boundary", which we read as the force
+that, over one fluid step dt, cancels the approach speed and removes a fraction kappa of the
+overlap:
+
+    F_fs = mu_fs [ max(0, -(v_f - v_s) . n) / dt + kappa (r0 - r) / dt^2 ] n,
+    n = (x_f - x_s)/r,  mu_fs = m_f m_s / (m_f + m_s)  (the pair's reduced mass),
+
+and F_sf = -F_fs. kappa = 1/4 (REPULSION_KAPPA) keeps the pair spring's omega dt = sqrt(kappa)
+times the square root of the number of contacts well below Verlet's limit of 2.
+
+**Leaks**: a fluid particle closer than dx/2 to a solid particle's centre is inside that
+particle's cube: it has crossed into the solid (:func:`solid_leaks`).
+
+Kernels are gathers over CSR rows sorted ascending (each particle writes only its own row).
+SI units; 2-D forces are per metre of depth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+from ..core.kernels import kernel_grad_factor, kernel_sigma
+from ..core.pairs import periods, row_point, separation
+from ..errors import InputError, check_positive
+from ..fluid.sph import ETA2_ARTIFICIAL, ETA2_LAMINAR
+
+Array = np.ndarray
+
+COUPLING_METHODS = ("wall", "repulsive")
+#: Fraction of the overlap the paper-style repulsion removes per fluid step.
+REPULSION_KAPPA = 0.25
+
+
+@dataclass(frozen=True)
+class CouplingOptions:
+    """Choices of the fluid–solid coupling (module docstring for the equations).
+
+    method: "wall" (solid particles are Adami walls; default) or "repulsive" (the paper's).
+    substeps: solid sub-steps per fluid step; default the smallest number that keeps the
+        solid step at or below ``solid_safety`` dx / c_P.
+    solid_safety: the solid's Courant number (validation.md §9: 0.2-0.3).
+    container: a geometry shape (reference frame) the fluid must stay inside, e.g. the disk
+        a closed vessel encloses: a fluid particle outside it stops the run as a leak.
+    wall_acceleration: the solid particles' acceleration a_w in the Adami extrapolation
+        ("wall" method): "solid" (default) the solid's own, "none" a_w = 0. The term is an
+        explicit feedback: the pressure extrapolated to a solid particle a distance d behind
+        the water falls by rho_f a_w d as it accelerates away, which cuts its force one step
+        later, with a loop gain of order (rho_f/rho_s)(d/dx). For steel (gain ~0.1) it steadies
+        the coupled breathing: the undamped vessel's kinetic energy stays within 130-1200 J/m
+        over 10,000 steps with "solid" but climbs to 3e4 J/m with "none". For a structure about
+        as light as the water (gain ~1) it runs away: the rubber gate (validation/gate.py)
+        blows up within 25 fluid steps with "solid" (264 with its damping; tested) and runs
+        with "none", where the term's physical size is ~25 Pa against a ~1000 Pa load. Gravity
+        stays in the extrapolation either way.
+    """
+
+    method: str = "wall"
+    substeps: int | None = None
+    solid_safety: float = 0.3
+    container: object | None = None
+    wall_acceleration: str = "solid"
+
+    def __post_init__(self) -> None:
+        if self.wall_acceleration not in ("none", "solid"):
+            raise InputError(
+                "coupling.wall_acceleration", self.wall_acceleration, '"none" or "solid"'
+            )
+        if self.method not in COUPLING_METHODS:
+            raise InputError("coupling.method", self.method, f"one of {list(COUPLING_METHODS)}")
+        if self.substeps is not None and (int(self.substeps) != self.substeps or self.substeps < 1):
+            raise InputError("coupling.substeps", self.substeps, "an integer >= 1 (or None)")
+        s = check_positive("coupling.solid_safety", self.solid_safety)
+        if s > 0.8:
+            raise InputError("coupling.solid_safety", s, "a Courant number in (0, 0.8]")
+        if self.container is not None and not hasattr(self.container, "contains"):
+            raise InputError("coupling.container", self.container, "a lagfsi geometry shape")
+
+
+@nb.njit(parallel=True, cache=True)
+def wall_reaction(
+    nf,
+    first,
+    x,
+    v,
+    vt_wall,
+    rho,
+    prho2,
+    m,
+    offsets,
+    indices,
+    period,
+    kind,
+    h,
+    c0,
+    alpha,
+    nu,
+    wall_viscous,
+    out,
+):
+    """Force [N] on the wall rows ``first``..N-1 from their fluid neighbours (rows < nf): the
+    negative of the wall terms of :func:`lagfsi.sph.rates_kernel`, pair by pair, with
+    the same arithmetic (x_fw from ``separation`` at the fluid row), so that the sum over the
+    interface cancels the fluid's to round-off. ``out`` (N - first, dim).
+
+    x, v (N, dim), rho, prho2 = p/rho^2, m (N,), vt_wall (N - nf, dim) as in the fluid kernel.
+    """
+    n, dim = x.shape
+    r2max = 4.0 * h * h
+    inv_h = 1.0 / h
+    sigma = kernel_sigma(kind, h, dim)
+    eta2 = ETA2_ARTIFICIAL * h * h
+    eta2l = ETA2_LAMINAR * h * h
+    p0, p1, p2 = periods(period, dim)
+    for w in nb.prange(n - first):
+        j = first + w
+        wv = j - nf
+        rhoj = rho[j]
+        mj = m[j]
+        f0 = f1 = f2 = 0.0
+        for k in range(offsets[j], offsets[j + 1]):
+            i = indices[k]
+            if i >= nf:
+                break  # sorted rows: only walls follow
+            xi0, xi1, xi2 = row_point(x, i, dim)
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= r2max or r2 == 0.0:
+                continue
+            f = kernel_grad_factor(kind, math.sqrt(r2), inv_h, sigma)  # as the fluid's kernel
+            rhoi = rho[i]
+            coef = -mj * (prho2[i] + prho2[j])
+            lam = 0.0
+            u0 = u1 = u2 = 0.0
+            if wall_viscous:
+                u0 = v[i, 0] - vt_wall[wv, 0]
+                u1 = v[i, 1] - vt_wall[wv, 1]
+                u2 = (v[i, 2] - vt_wall[wv, 2]) if dim == 3 else 0.0
+                udx = u0 * d0 + u1 * d1 + u2 * d2
+                if alpha > 0.0 and udx < 0.0:
+                    mu = h * udx / (r2 + eta2)
+                    coef -= mj * (-alpha * c0 * mu / (0.5 * (rhoi + rhoj)))
+                if nu > 0.0:
+                    lam = mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * f * r2 / (r2 + eta2l)
+            mi = m[i]
+            # the fluid particle's acceleration from this pair is coef f x_fw + lam u_fw
+            f0 -= mi * (coef * f * d0 + lam * u0)
+            f1 -= mi * (coef * f * d1 + lam * u1)
+            f2 -= mi * (coef * f * d2 + lam * u2)
+        out[w, 0] = f0
+        out[w, 1] = f1
+        if dim == 3:
+            out[w, 2] = f2
+
+
+@nb.njit(parallel=True, cache=True)
+def repulsion_forces(nf, x, v, m, offsets, indices, r0, dt, kappa, out):
+    """The paper-style repulsion (module docstring) on every row of a combined fluid + solid
+    point set: rows < nf are fluid, the rest solid; each row sums its pairs with rows of the
+    other kind closer than ``r0`` [m]. ``dt`` the fluid step [s]. ``out`` (N, dim) [N].
+
+    The pair force is written in terms of n = (x_i - x_j)/r and the symmetric approach speed,
+    so F_ji = -F_ij exactly.
+    """
+    n, dim = x.shape
+    for i in nb.prange(n):
+        fluid_i = i < nf
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        f0 = f1 = f2 = 0.0
+        for k in range(offsets[i], offsets[i + 1]):
+            j = indices[k]
+            if (j < nf) == fluid_i:
+                continue
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, 0.0, 0.0, 0.0, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= r0 * r0 or r2 == 0.0:
+                continue
+            r = math.sqrt(r2)
+            w0 = v[i, 0] - v[j, 0]
+            w1 = v[i, 1] - v[j, 1]
+            w2 = (v[i, 2] - v[j, 2]) if dim == 3 else 0.0
+            approach = -(w0 * d0 + w1 * d1 + w2 * d2) / r
+            mu = m[i] * m[j] / (m[i] + m[j])
+            mag = mu * (max(approach, 0.0) / dt + kappa * (r0 - r) / (dt * dt)) / r
+            f0 += mag * d0
+            f1 += mag * d1
+            f2 += mag * d2
+        out[i, 0] = f0
+        out[i, 1] = f1
+        if dim == 3:
+            out[i, 2] = f2
+
+
+@nb.njit(parallel=True, cache=True)
+def solid_leaks(nf, first, x, offsets, indices, depth, hit):
+    """``hit[i]`` = the first row >= ``first`` (a solid particle) closer than ``depth`` [m] to
+    fluid row i < nf, else -1: the fluid particle is inside that particle's cube."""
+    dim = x.shape[1]
+    for i in nb.prange(nf):
+        hit[i] = -1
+        xi0, xi1, xi2 = row_point(x, i, dim)
+        for k in range(offsets[i + 1] - 1, offsets[i] - 1, -1):
+            j = indices[k]
+            if j < first:
+                break
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, 0.0, 0.0, 0.0, dim)
+            if d0 * d0 + d1 * d1 + d2 * d2 < depth * depth:
+                hit[i] = j
+                break

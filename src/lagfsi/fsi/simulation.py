@@ -1,0 +1,410 @@
+"""Fluid–structure interaction runs: an SPH fluid and a bonded solid, coupled two-way.
+
+The interface forces are in :mod:`lagfsi.coupling`; this module orders the step and runs it.
+
+**Multi-rate step.** Steel's P-wave (5958 m/s) is 4x real water's sound speed and far faster
+than an artificial one, so the solid takes k sub-steps of dt/k inside each fluid step dt
+(k = ceil(dt / dt_solid), dt_solid = solid_safety dx / c_P). One coupled step, in this order:
+
+    1. fluid half kick and drift with its last rates (which include the interface force):
+       v_f += dt/2 a_f,  rho += dt/2 drho,  x_f += dt v_f
+    2. the solid sub-cycles k velocity-Verlet steps of dt/k under its own forces plus the
+       interface force F^n held fixed (the force of the last fluid evaluation)
+    3. the solid's particles, as the fluid sees them, move to the solid's new positions, with
+       the velocity that moved them, (x_s^{n+1} - x_s^n)/dt (the sub-cycle's time average), and
+       its acceleration for the pressure extrapolation (CouplingOptions.wall_acceleration)
+    4. neighbour list rebuilt if a fluid or solid particle moved skin/2 (leak checks)
+    5. fluid predictor (v, rho at t + dt), the fluid's rates and the new interface force F^{n+1}
+    6. the fluid's corrector (its second half kick), and on the solid the correction impulse
+       dt ((F^n + F^{n+1})/2 - F^n) / m_s
+
+Over a step the fluid receives the interface impulse dt (F^n + F^{n+1})/2 (trapezoidal: the
+time-averaged exchange) and the solid exactly the opposite, so the total momentum is conserved to
+round-off (tested). Holding the force over the sub-cycle, rather than giving it to the solid as
+two half kicks (impulse r-RESPA, Tuckerman, Berne & Martyna 1992, J. Chem. Phys. 97:1990), matters:
+with kicks every fluid step, steel's fastest modes (omega_max dt ~ pi at k = 6) are driven at
+resonance, and the vessel under a light drag (300 1/s) blew up after ~8000 steps; with the held
+force and the small correction impulse it runs steadily (10,000 undamped steps, kinetic energy
+bounded). Ramping the held force with the last step's slope (no jump between steps) was tried:
+it lowers the gate's high-frequency jitter by a third but, with the wall acceleration in the
+extrapolation, the undamped vessel then leaks after ~930 steps. Both steps are printed at the
+start.
+
+A run that goes unstable or leaks (a fluid particle inside a solid particle's cube, inside a
+fixed wall, or outside the declared container) stops with a SimulationError saying where and
+why, and both states are rolled back to the last good check. SI units; 2-D models are per
+metre of depth (the solid's forces are scaled by its thickness).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+
+from ..core.neighbors import neighbor_csr
+from ..errors import InputError, SimulationError
+from ..fluid.model import FluidModel, FluidState
+from ..fluid.step import (
+    VerletList,
+    correct,
+    fluid_rates,
+    fluid_state_problem,
+    kick_drift,
+    predict,
+    time_step_limits,
+)
+from ..solid.integrate import verlet_step
+from ..solid.model import Model
+from ..solid.simulation import Simulation
+from .coupling import REPULSION_KAPPA, CouplingOptions, repulsion_forces, solid_leaks, wall_reaction
+
+Array = np.ndarray
+
+
+def with_solid_walls(fluid: FluidModel, solid: Model) -> FluidModel:
+    """The fluid model with the solid's particles appended as moving wall rows ("wall"
+    coupling): fluid-like masses rho0 dx^dim, initial positions the solid's reference X."""
+    n_s = solid.n
+    rho0 = fluid.fluid.rho0
+    mass = np.concatenate([fluid.mass, np.full(n_s, rho0 * fluid.dx**fluid.dim)])
+    return replace(
+        fluid,
+        mass=mass,
+        wall_x=np.ascontiguousarray(np.concatenate([fluid.wall_x, solid.X])),
+        wall_v=np.ascontiguousarray(np.concatenate([fluid.wall_v, np.zeros_like(solid.X)])),
+        wall_a=np.ascontiguousarray(np.concatenate([fluid.wall_a, np.zeros_like(solid.X)])),
+        wall_names=[*fluid.wall_names, "solid"],
+        wall_of=np.concatenate([fluid.wall_of, np.full(n_s, len(fluid.wall_names), np.int32)]),
+        wall_volume=np.concatenate([fluid.wall_volume, solid.volume / solid.thickness]),
+        n_solid_wall=fluid.n_solid_wall + n_s,
+    )
+
+
+class _CoupledList(VerletList):
+    """The fluid's Verlet list, also rebuilt when a solid wall row has moved skin/2."""
+
+    def __init__(self, model: FluidModel, first_solid: int) -> None:
+        super().__init__(model)
+        self.first_solid = first_solid
+        self.solid_built: Array | None = None
+
+    def needs_rebuild(self, state: FluidState) -> bool:
+        if super().needs_rebuild(state) or self.solid_built is None:
+            return True
+        d = state.x[self.first_solid :] - self.solid_built
+        return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
+
+    def update(self, state: FluidState, force: bool = False) -> bool:
+        rebuilt = super().update(state, force)
+        if rebuilt:
+            self.solid_built = state.x[self.first_solid :].copy()
+        return rebuilt
+
+
+class CoupledSimulation:
+    """A solid model and a fluid model, coupled (module docstring).
+
+    ``solid``: a :class:`~lagfsi.model.Model` (2-D or 3-D, the same dx as the fluid);
+    ``fluid``: a :class:`~lagfsi.fluid_model.FluidModel` (its own fixed walls allowed; for the
+    "repulsive" method they must be Lennard-Jones walls or none, since the solid is then not in
+    the fluid's sums either). ``dt`` [s]: a fixed fluid step (refused above the fluid's limits);
+    default the fluid's limits at the start. ``log``: progress lines (print; None for silence).
+    """
+
+    MAX_MACH = 1.0
+
+    def __init__(
+        self,
+        solid: Model,
+        fluid: FluidModel,
+        options: CouplingOptions | None = None,
+        dt: float | None = None,
+        log: Callable[[str], None] | None = print,
+        check_every: int = 20,
+    ) -> None:
+        self.options = o = options or CouplingOptions()
+        self.log = log or (lambda _msg: None)
+        self.check_every = int(check_every)
+        if solid.dim != fluid.dim:
+            raise InputError("solid.dim", solid.dim, f"the fluid's dimension {fluid.dim}")
+        if abs(solid.dx - fluid.dx) > 1e-9 * fluid.dx:
+            raise InputError("solid.dx", solid.dx, f"the fluid's particle spacing {fluid.dx} m")
+        if o.method == "repulsive" and fluid.walls_in_sph and fluid.n_wall:
+            raise InputError(
+                "coupling.method",
+                o.method,
+                '"wall" with Adami fluid walls (the repulsive coupling needs the fluid\'s fixed '
+                'walls to be "lennard_jones" ones, or none)',
+            )
+        self.solid = Simulation(solid, safety=o.solid_safety, log=None)
+        self.thickness = solid.thickness if solid.dim == 2 else 1.0
+        self.first_solid = fluid.n  # the solid's first row in the fluid state ("wall" method)
+        self.fluid = with_solid_walls(fluid, solid) if o.method == "wall" else fluid
+        self.fstate = FluidState.initial(self.fluid)
+        fm, fs = self.fluid, self.fstate
+        self.nlist = _CoupledList(fm, self.first_solid if o.method == "wall" else fm.n)
+        self.f_solid = np.zeros((solid.n, solid.dim))  # interface force on the solid [N]
+        self._cross: tuple[Array, Array] | None = None  # repulsive: fluid + solid CSR
+        self._cross_built: Array | None = None
+        self._x_combined: Array | None = None  # repulsive: this step's fluid + solid positions
+        self.dt_solid_max = self.solid.dt
+        # the interface force the solid's sub-cycle holds [N] (per the solid's thickness)
+        self.held = np.zeros((solid.n, solid.dim))
+        self._sync_walls(0.0)
+        try:
+            self._neighbours(force=True)
+        except SimulationError as exc:
+            raise InputError(
+                "fluid", "initial state", f"no fluid inside the solid ({exc})"
+            ) from exc
+        self._rates(self.solid.dt)
+        lim = time_step_limits(fm, fs)
+        if dt is not None:
+            if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+                raise InputError("dt", dt, "a time step > 0 s")
+            if dt > lim["dt"]:
+                raise InputError(
+                    "dt", dt, f"a time step <= the fluid's stable step {lim['dt']:.4g} s"
+                )
+        self.dt = float(dt) if dt is not None else lim["dt"]
+        self.substeps = o.substeps or max(1, math.ceil(self.dt / self.dt_solid_max * (1 - 1e-12)))
+        self._rates(self.dt)  # the repulsion is sized by the fluid step
+        self.log(fm.describe())
+        self.log(solid.describe())
+        c_p = max(m.p_wave_speed(solid.plane) for m in solid.materials)
+        self.log(
+            f"coupling: {o.method}; fluid step {self.dt:.4g} s (acoustic {lim['acoustic']:.4g} s),"
+            f" solid step {self.dt / self.substeps:.4g} s = fluid step / {self.substeps} "
+            f"(stable {self.dt_solid_max:.4g} s = {o.solid_safety:g} dx / c_P, c_P = {c_p:.1f} m/s)"
+        )
+        self._good = (fs.snapshot(), self.solid.state.snapshot(), self.f_solid.copy())
+
+    # -- one step ---------------------------------------------------------------------------
+    def step(self, damping: float = 0.0) -> None:
+        """One coupled step of size ``self.dt`` (module docstring). ``damping`` [1/s]: a drag
+        -c v on fluid and solid for runs to equilibrium (0 for dynamics)."""
+        fm, fs, s = self.fluid, self.fstate, self.solid
+        st, sm = s.state, s.model
+        nf, dt, k = fm.n_fluid, self.dt, self.substeps
+        f_last = self.f_solid.copy()  # F^n
+        # 1. the fluid's half kick and drift
+        kick_drift(fm, fs, dt)
+        # 2. the solid sub-cycles with F^n held; its acceleration is linear in the held force,
+        # so switching the held force updates a without a new evaluation
+        held = self.thickness * f_last
+        st.a += (held - self.held) / sm.mass[:, None]
+        self.held = held
+        h = dt / k
+        decay = math.exp(-damping * h)
+        for _ in range(k):
+            verlet_step(sm, st, s.forces, h, s.free, held)
+            if damping > 0.0:
+                st.v *= decay
+        # 3. + 4. the walls follow the solid; neighbours
+        self._sync_walls(dt)
+        self._neighbours()
+        # 5. fluid predictor, rates and the new interface force F^{n+1}
+        predict(fm, fs, dt)
+        self._rates(dt)
+        if damping > 0.0:
+            fs.a -= damping * fs.v[:nf]
+        # 6. the fluid's corrector; the solid's correction impulse dt ((F^n + F^{n+1})/2 - F^n)
+        correct(fm, fs, dt)
+        corr = (0.5 * dt * self.thickness) * (self.f_solid - f_last)
+        st.v += corr / sm.mass[:, None] * s.free
+
+    def _sync_walls(self, dt: float) -> None:
+        """Solid positions, velocities (predicted to the rate evaluation) and accelerations into
+        the fluid's wall rows ("wall" method)."""
+        if self.options.method != "wall":
+            return
+        s, fs, j = self.solid, self.fstate, self.first_solid
+        m = s.model
+        x_new = s.state.positions(m.X)
+        if dt > 0.0:
+            # the velocity that moved the wall over the step (the sub-cycle's average)
+            fs.v[j:] = (x_new - fs.x[j:]) / dt
+        fs.x[j:] = x_new
+        if self.options.wall_acceleration == "solid":
+            fs.wall_acc[j - self.fluid.n_fluid :] = s.state.a * s.free
+
+    def _combined_positions(self) -> Array:
+        """("repulsive") fluid rows then solid rows, current positions (n_fluid + n_solid, dim)."""
+        xs = self.solid.state.positions(self.solid.model.X)
+        return np.ascontiguousarray(np.concatenate([self.fstate.x[: self.fluid.n_fluid], xs]))
+
+    def _neighbours(self, force: bool = False) -> None:
+        fm, fs = self.fluid, self.fstate
+        rebuilt = self.nlist.update(fs, force)
+        if self.options.method == "wall":
+            if rebuilt:
+                self._check_solid_leaks(
+                    fs.x, self.nlist.offsets, self.nlist.indices, self.first_solid
+                )
+        else:
+            # the fluid rows were re-sorted if the fluid list was rebuilt: rebuild this one too;
+            # the rates of this step read the same positions (self._x_combined)
+            x = self._x_combined = self._combined_positions()
+            skin = self.nlist.skin
+            moved = (
+                self._cross_built is None
+                or np.max(np.einsum("ij,ij->i", x - self._cross_built, x - self._cross_built))
+                >= (0.5 * skin) ** 2
+            )
+            if rebuilt or moved:
+                self._cross = neighbor_csr(x, fm.dx + skin)
+                self._cross_built = x
+                self._check_solid_leaks(x, *self._cross, fm.n_fluid)
+        if rebuilt and self.options.container is not None:
+            xf = fs.x[: fm.n_fluid]
+            out = np.flatnonzero(~self.options.container.contains(xf))
+            if out.size:
+                i = int(out[0])
+                raise SimulationError(
+                    f"{out.size} fluid particle(s) left the container: particle "
+                    f"{int(fs.ids[i])} is at {xf[i].tolist()} m at t = {fs.t:.6g} s (step "
+                    f"{fs.step}); the vessel leaks (coupling too weak for the pressure, or the "
+                    "time step too large)"
+                )
+
+    def _check_solid_leaks(self, x: Array, off: Array, idx: Array, first: int) -> None:
+        fm, fs = self.fluid, self.fstate
+        hit = np.empty(fm.n_fluid, np.int64)
+        solid_leaks(fm.n_fluid, first, x, off, idx, 0.5 * fm.dx, hit)
+        bad = np.flatnonzero(hit >= 0)
+        if bad.size:
+            i = int(bad[0])
+            j = int(hit[i]) - first
+            raise SimulationError(
+                f"{bad.size} fluid particle(s) crossed into the solid: fluid particle "
+                f"{int(fs.ids[i])} at {fs.x[i].tolist()} m is within dx/2 of solid particle {j} "
+                f"(reference position {self.solid.model.X[j].tolist()}) at t = {fs.t:.6g} s "
+                f"(step {fs.step}); likely cause: the coupling is too weak for the impact "
+                "(repulsive method) or the fluid step too large"
+            )
+
+    def _rates(self, dt: float) -> None:
+        """Fluid rates and the interface forces at the current states."""
+        fm, fs, o = self.fluid, self.fstate, self.options
+        nf = fm.n_fluid
+        fluid_rates(fm, fs, self.nlist)
+        if o.method == "wall":
+            f = fm.fluid
+            opt = fm.options
+            wall_reaction(
+                nf, self.first_solid, fs.x, fs.v, fs.vt_wall, fs.rho, fs.work_prho2, fs.mass,
+                self.nlist.offsets, self.nlist.indices, fm.period, opt.kernel_kind, fm.h, f.c0,
+                opt.alpha if opt.artificial else 0.0, f.nu if opt.laminar else 0.0,
+                opt.wall_viscosity == "no_slip", self.f_solid,
+            )  # fmt: skip
+            return
+        s = self.solid
+        m_all = np.concatenate([fs.mass[:nf], s.model.mass / self.thickness])
+        v_all = np.ascontiguousarray(np.concatenate([fs.v[:nf], s.state.v]))
+        out = np.empty((m_all.size, fm.dim))
+        off, idx = self._cross
+        repulsion_forces(
+            nf, self._x_combined, v_all, m_all, off, idx, fm.dx, dt, REPULSION_KAPPA, out
+        )
+        fs.a += out[:nf] / fs.mass[:nf, None]
+        self.f_solid[:] = out[nf:]
+
+    # -- the run loop -----------------------------------------------------------------------
+    def run(
+        self,
+        t_end: float | None = None,
+        steps: int | None = None,
+        damping: float = 0.0,
+        callback: Callable[[CoupledSimulation], None] | None = None,
+        every: int = 1,
+    ) -> None:
+        """Advance by ``steps`` coupled steps or to time ``t_end`` [s] (whole steps, the last
+        one ending at or after t_end); ``damping`` [1/s] a drag for runs to equilibrium;
+        ``callback(sim)`` every ``every`` steps. Checks every ``check_every`` steps."""
+        if (steps is None) == (t_end is None):
+            raise InputError("run", (t_end, steps), "exactly one of t_end or steps")
+        if steps is None:
+            if not (math.isfinite(t_end) and t_end >= self.fstate.t):
+                raise InputError("t_end", t_end, f"a time >= the current t = {self.fstate.t:g} s")
+            steps = math.ceil((t_end - self.fstate.t) / self.dt - 1e-9)
+        if int(steps) != steps or steps < 0:
+            raise InputError("steps", steps, "a number of steps >= 0")
+        damping = float(damping)
+        if not (math.isfinite(damping) and damping >= 0):
+            raise InputError("damping", damping, "a drag rate >= 0 (1/s)")
+        for k in range(int(steps)):
+            try:
+                self.step(damping)
+            except SimulationError as exc:
+                self._fail(str(exc))
+            if (k + 1) % self.check_every == 0 or k + 1 == steps:
+                self._check()
+            if callback is not None and (k + 1) % every == 0:
+                callback(self)
+
+    @property
+    def t(self) -> float:
+        """Time [s]."""
+        return self.fstate.t
+
+    def _check(self) -> None:
+        fm, fs, s = self.fluid, self.fstate, self.solid
+        problem = fluid_state_problem(fm, fs, self.MAX_MACH)
+        if problem is not None:
+            self._fail(problem)
+        st = s.state
+        bad = ~(np.all(np.isfinite(st.u), axis=1) & np.all(np.isfinite(st.v), axis=1))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            self._fail(
+                f"solid particle {i} (reference position {s.model.X[i].tolist()}) has a "
+                f"non-finite displacement or velocity at t = {fs.t:.6g} s (step {fs.step}); likely "
+                "cause: the solid sub-step is too large, or the interface force too violent"
+            )
+        lim = time_step_limits(fm, fs)
+        if self.dt > 2.0 * lim["dt"]:
+            self._fail(
+                f"the fluid step {self.dt:.4g} s is more than twice the current stable step "
+                f"{lim['dt']:.4g} s (acoustic {lim['acoustic']:.4g}, force {lim['force']:.4g}) at "
+                f"t = {fs.t:.6g} s: the flow has become too fast or violent for the fixed step"
+            )
+        self._good = (fs.snapshot(), st.snapshot(), self.f_solid.copy())
+
+    def _fail(self, message: str) -> None:
+        fs, ss, f = self._good
+        self.fstate = fs.restored()
+        self.solid.state.restore(ss)
+        self.f_solid[:] = f
+        self.held = self.thickness * f
+        self.solid.forces(self.solid.state, self.held)
+        self._cross_built = None
+        try:
+            self._sync_walls(0.0)
+            self._neighbours(force=True)
+        except SimulationError:
+            pass  # the good state is kept as it is; the message says what went wrong
+        raise SimulationError(message + f". State rolled back to t = {self.fstate.t:.6g} s.")
+
+    # -- results ----------------------------------------------------------------------------
+    def momentum(self) -> Array:
+        """Total momentum of fluid and solid (dim,) [kg m/s] (per metre of depth in 2-D)."""
+        nf = self.fluid.n_fluid
+        pf = np.sum(self.fstate.mass[:nf, None] * self.fstate.v[:nf], axis=0)
+        s = self.solid
+        return pf + np.sum(s.model.mass[:, None] * s.state.v, axis=0) / self.thickness
+
+    def kinetic_energy(self) -> float:
+        """Kinetic energy of fluid plus solid [J] (per metre of depth in 2-D)."""
+        nf = self.fluid.n_fluid
+        v = self.fstate.v[:nf]
+        ef = 0.5 * np.sum(self.fstate.mass[:nf] * np.einsum("ij,ij->i", v, v))
+        vs = self.solid.state.v
+        es = 0.5 * np.sum(self.solid.model.mass * np.einsum("ij,ij->i", vs, vs)) / self.thickness
+        return float(ef + es)
+
+    def fluid_fields(self) -> dict[str, Array]:
+        """Per fluid particle, in the builder's order: x, v, rho, p (SI)."""
+        return self.fstate.fluid_fields()

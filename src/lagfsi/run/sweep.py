@@ -1,0 +1,249 @@
+"""Parameter sweeps on Dask: every combination of case-file values, one task per run.
+
+``sweep(case_file, settings={"simulation.dx": [0.01, 0.005]}, out_dir="out/sweep")`` runs the
+product of the values (or the rows of a CSV table) on a Dask ``LocalCluster`` sized to the
+machine, or on an existing cluster (``scheduler="tcp://host:8786"``). Each run writes its own
+output folder ``run_NNNN`` (see :mod:`lagfsi.runner`); the sweep writes ``results.csv`` and
+``results.json`` (parameters, the run's summary numbers, wall time, status) after every
+finished run, atomically. A run that raises is recorded as failed and the sweep goes on; a run
+whose worker dies is retried once on another worker; an interrupted sweep resumed with
+``resume=True`` skips runs whose ``summary.json`` is already complete.
+
+Keys are dotted paths into the case file (list items by index): ``simulation.dx``,
+``bodies.0.shape.radius``, ``conditions.1.traction.1``. Values are TOML scalars.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import io
+import itertools
+import json
+import logging
+import os
+import time
+import tomllib
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from ..case.solid import Case
+from ..errors import InputError
+from ..io import write_text_atomic
+
+log = logging.getLogger("lagfsi.sweep")
+DONE = ("finished", "converged")
+
+
+def parse_set(option: str) -> tuple[str, list[Any]]:
+    """``KEY=V1,V2,...`` -> (KEY, [values]); each value is read as a TOML scalar."""
+    if "=" not in option:
+        raise InputError("--set", option, "KEY=V1,V2,... (e.g. simulation.dx=0.01,0.005)")
+    key, _, values = option.partition("=")
+    return key.strip(), [_scalar(v.strip(), key) for v in values.split(",") if v.strip()]
+
+
+def _scalar(text: str, key: str) -> Any:
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text  # a bare word: a string (e.g. a model name)
+
+
+def read_table(path: str) -> list[dict[str, Any]]:
+    """Rows of a CSV file whose header names case-file keys."""
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise InputError("--table", path, f"a readable CSV file ({exc.strerror})") from None
+    if not rows:
+        raise InputError("--table", path, "a CSV file with a header and at least one row")
+    return [{k.strip(): _scalar(v.strip(), k) for k, v in r.items()} for r in rows]
+
+
+def combinations(
+    settings: dict[str, Sequence[Any]] | None = None, rows: list[dict[str, Any]] | None = None
+) -> list[dict[str, Any]]:
+    """The runs of a sweep: the product of ``settings`` values, times the table ``rows``."""
+    settings = settings or {}
+    for key, values in settings.items():
+        if not values:
+            raise InputError(f"--set {key}", values, "at least one value")
+    keys = list(settings)
+    product = [dict(zip(keys, vals, strict=True)) for vals in itertools.product(*settings.values())]
+    if rows:
+        return [{**r, **p} for r in rows for p in product]
+    return product
+
+
+def apply(data: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
+    """A copy of the case dict with each dotted key set to its value."""
+    out = copy.deepcopy(data)
+    for key, value in params.items():
+        node: Any = out
+        parts = key.split(".")
+        for k, part in enumerate(parts):
+            last = k == len(parts) - 1
+            idx: Any = int(part) if part.isdigit() else part
+            try:
+                if last:
+                    if isinstance(node, list):
+                        node[idx] = value
+                    elif isinstance(node, dict):
+                        node[idx] = value
+                    else:
+                        raise TypeError
+                else:
+                    node = node[idx]
+            except (KeyError, IndexError, TypeError):
+                raise InputError(
+                    f"sweep key {key}", value, f"a path into the case file ({part!r} not found)"
+                ) from None
+    return out
+
+
+def _run_one(
+    case_data: dict[str, Any], folder: str, run_dir: str, params: dict[str, Any]
+) -> dict[str, Any]:
+    """One sweep task (runs on a worker): build, run, summarise; errors become a failed row."""
+    from .common import run_case
+
+    t0 = time.perf_counter()
+    row: dict[str, Any] = {"run": os.path.basename(run_dir), **params}
+    try:
+        case = Case.from_dict(case_data, folder)
+        summary = run_case(case, run_dir, quiet=True)
+        row["status"] = summary["status"]
+        for k in ("iterations", "residual", "steps", "time_s"):
+            if k in summary:
+                row[k] = summary[k]
+        row.update(
+            {k: v for k, v in summary.get("final", {}).items() if k not in ("step", "time_s")}
+        )
+    except Exception as exc:  # noqa: BLE001 - a failing run is recorded, the sweep goes on
+        row["status"] = "failed"
+        row["error"] = f"{type(exc).__name__}: {exc}"
+    row["wall_time_s"] = time.perf_counter() - t0
+    return row
+
+
+def _complete(run_dir: str) -> dict[str, Any] | None:
+    path = os.path.join(run_dir, "sweep_row.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as fh:
+        row = json.load(fh)
+    return row if row.get("status") in DONE else None
+
+
+def write_results(out_dir: str, rows: list[dict[str, Any]]) -> None:
+    """results.csv and results.json, atomically, rows in run order."""
+    rows = sorted(rows, key=lambda r: r["run"])
+    write_text_atomic(
+        os.path.join(out_dir, "results.json"), json.dumps(rows, indent=2, default=float)
+    )
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=keys)
+    w.writeheader()
+    w.writerows(rows)
+    write_text_atomic(os.path.join(out_dir, "results.csv"), buf.getvalue())
+
+
+def sweep(
+    case_file: str,
+    settings: dict[str, Sequence[Any]] | None = None,
+    rows: list[dict[str, Any]] | None = None,
+    out_dir: str = "out/sweep",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    progress: Callable[[str], None] | None = None,
+    task: Callable[..., dict[str, Any]] = _run_one,
+) -> list[dict[str, Any]]:
+    """Run every combination on Dask; returns the result rows (also written to out_dir)."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    say = progress or log.info
+    base = Case.load(case_file)  # checks the base case before anything is sent out
+    data = tomllib.loads(base.text)
+    runs = combinations(settings, rows)
+    if not runs:
+        raise InputError("sweep", "no runs", "--set KEY=V1,... or --table FILE")
+    cases = [apply(data, p) for p in runs]
+    for k, c in enumerate(cases):  # refuse a bad combination up front, naming it
+        try:
+            Case.from_dict(c, base.folder)
+        except InputError as exc:
+            raise InputError(f"sweep run {k} ({runs[k]})", exc.value, exc.allowed) from None
+    os.makedirs(out_dir, exist_ok=True)
+    run_dirs = [os.path.join(out_dir, f"run_{k:04d}") for k in range(len(runs))]
+    results: list[dict[str, Any]] = []
+    todo = []
+    for k, rd in enumerate(run_dirs):
+        done = _complete(rd) if resume else None
+        if done is not None:
+            results.append(done)
+        else:
+            todo.append(k)
+    say(f"sweep: {len(runs)} runs, {len(runs) - len(todo)} already complete, {len(todo)} to run")
+    import dask
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        if scheduler:
+            client, cluster = Client(scheduler), None
+        else:
+            n = workers or max(1, os.cpu_count() or 1)
+            cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+            client = Client(cluster)
+        try:
+            futures = {
+                client.submit(
+                    task,
+                    cases[k],
+                    str(base.folder),
+                    run_dirs[k],
+                    runs[k],
+                    key=f"lagfsi-run-{k:04d}-{time.time_ns()}",
+                    retries=0,
+                ): k
+                for k in todo
+            }
+            t0 = time.perf_counter()
+            failures = 0
+            for n_done, fut in enumerate(as_completed(futures), start=1):
+                k = futures[fut]
+                try:
+                    row = fut.result()
+                except Exception as exc:  # noqa: BLE001 - the worker died twice
+                    row = {
+                        "run": os.path.basename(run_dirs[k]),
+                        **runs[k],
+                        "status": "failed",
+                        "error": f"worker lost: {type(exc).__name__}: {exc}",
+                    }
+                os.makedirs(run_dirs[k], exist_ok=True)
+                write_text_atomic(
+                    os.path.join(run_dirs[k], "sweep_row.json"), json.dumps(row, default=float)
+                )
+                results.append(row)
+                failures += row["status"] == "failed"
+                write_results(out_dir, results)
+                wall = time.perf_counter() - t0
+                eta = wall / n_done * (len(todo) - n_done)
+                say(f"sweep: {n_done}/{len(todo)} done, {failures} failed, ETA {eta:.0f} s")
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    write_results(out_dir, results)
+    return sorted(results, key=lambda r: r["run"])

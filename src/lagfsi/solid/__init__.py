@@ -1,0 +1,46 @@
+"""Bonded elastic particles and rigid bodies (the paper's solid); never imports fluid/.
+
+What does not change in a run is the :class:`Model` (built by :class:`ModelBuilder`), what
+changes is the :class:`State`; :class:`Simulation` runs them (dynamics and static solves).
+"""
+
+from .conditions import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
+from .forces import ForceEvaluator
+from .integrate import DEFAULT_SAFETY, MAX_COURANT, stable_time_step, verlet_step
+from .material import STEEL, ElasticSolid
+from .model import Model, ModelBuilder, SolidOptions
+from .results import (
+    contact_pressure,
+    reaction,
+    rigid_reaction,
+    section_average,
+    strain,
+    strain_energy,
+    stress,
+    von_mises,
+)
+from .rigid import (
+    Free,
+    HalfSpace,
+    ParticleRigid,
+    Prescribed,
+    RigidBox,
+    RigidContact,
+    RigidCylinder,
+    RigidDisk,
+    RigidSphere,
+    semicircle_of_particles,
+)
+from .simulation import Simulation, StaticInfo
+from .state import State
+
+__all__ = [
+    "BodyForce", "Displacement", "Pressure", "Traction", "Velocity", "fixed", "roller",
+    "ForceEvaluator", "DEFAULT_SAFETY", "MAX_COURANT", "stable_time_step", "verlet_step",
+    "STEEL", "ElasticSolid", "Model", "ModelBuilder", "SolidOptions",
+    "contact_pressure", "reaction", "rigid_reaction", "section_average", "strain",
+    "strain_energy", "stress", "von_mises",
+    "Free", "HalfSpace", "ParticleRigid", "Prescribed", "RigidBox", "RigidContact",
+    "RigidCylinder", "RigidDisk", "RigidSphere", "semicircle_of_particles",
+    "Simulation", "StaticInfo", "State",
+]  # fmt: skip

@@ -1,0 +1,209 @@
+"""Boundary conditions by region: prescribed displacement or velocity (fixed and roller are
+special cases), surface traction or pressure, and body force.
+
+A user writes the conditions against :class:`~lagfsi.geometry.Region` objects; the model
+resolves each to particle indices once (:func:`resolve`), and the integrator applies the
+resolved arrays each step. Units: displacement [m], velocity [m/s], traction and pressure [Pa],
+acceleration [m/s^2], time [s].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.geometry import Region
+from ..errors import InputError, check_finite
+
+Array = np.ndarray
+Value = Sequence[float | None] | Callable[[Array], Array]
+
+
+@dataclass(frozen=True)
+class Displacement:
+    """Prescribe displacement components on a region.
+
+    ``value``: per component a number [m] or None (free), e.g. ``(0.0, 1e-6, None)``; or a
+    callable ``u(X) -> (n, dim)`` of the reference positions, with ``components`` saying which
+    components it prescribes (default all). ``ramp_time`` [s]: reached smoothly over this time
+    by ``(1 - cos(pi t / ramp_time))/2``; 0 applies it at once. Static solves use the final value.
+    """
+
+    region: Region
+    value: Value
+    components: Sequence[int] | None = None
+    ramp_time: float = 0.0
+
+
+@dataclass(frozen=True)
+class Velocity:
+    """Prescribe velocity components [m/s] on a region (None = free component)."""
+
+    region: Region
+    value: Sequence[float | None]
+
+
+@dataclass(frozen=True)
+class Traction:
+    """Surface traction t [Pa] on a region's particles: force t * a_i with a_i = dx^(dim-1)
+    (times thickness in 2-D), or ``total_area`` [m^2] shared equally if given."""
+
+    region: Region
+    traction: Sequence[float]
+    total_area: float | None = None
+
+
+@dataclass(frozen=True)
+class Pressure:
+    """Pressure p [Pa] on a region's surface particles, along the inward normal.
+
+    ``normal``: the outward unit normal of a flat face, if given; else each particle's own
+    estimate, the normalised -sum_j V_j w_ij X_ij over its bond family (right on smooth curved
+    surfaces, tilted at edges and corners).
+    """
+
+    region: Region
+    pressure: float
+    total_area: float | None = None
+    normal: Sequence[float] | None = None
+
+
+@dataclass(frozen=True)
+class BodyForce:
+    """Body force per unit mass (acceleration) [m/s^2] on a body, or on all bodies if None."""
+
+    acceleration: Sequence[float]
+    body: str | None = None
+
+
+def fixed(region: Region, dim: int) -> Displacement:
+    """All displacement components held at zero."""
+    return Displacement(region, (0.0,) * dim)
+
+
+def roller(
+    region: Region, axis: int, dim: int, value: float = 0.0, ramp_time: float = 0.0
+) -> Displacement:
+    """Displacement ``value`` [m] along ``axis`` prescribed; the other components free."""
+    comps: list[float | None] = [None] * dim
+    comps[axis] = value
+    return Displacement(region, tuple(comps), ramp_time=ramp_time)
+
+
+def ramp(t: float, ramp_time: float) -> float:
+    """Smooth ramp 0 -> 1 over ``ramp_time`` (half cosine); 1 if ramp_time == 0."""
+    if ramp_time <= 0.0 or t >= ramp_time:
+        return 1.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / ramp_time))
+
+
+def ramp_rate(t: float, ramp_time: float) -> float:
+    """d ramp / dt [1/s]."""
+    if ramp_time <= 0.0 or t >= ramp_time:
+        return 0.0
+    return 0.5 * math.pi / ramp_time * math.sin(math.pi * t / ramp_time)
+
+
+@dataclass
+class Constraint:
+    """A resolved kinematic condition: ``idx`` (n,), ``mask`` (n, dim) bool of prescribed
+    components, ``target`` (n, dim) final displacement [m] or velocity [m/s]."""
+
+    name: str
+    kind: str  # "displacement" | "velocity"
+    idx: Array
+    mask: Array
+    target: Array
+    ramp_time: float = 0.0
+
+
+@dataclass
+class Load:
+    """A resolved external force: ``idx`` (n,) and constant force ``force`` (n, dim) [N]."""
+
+    name: str
+    idx: Array
+    force: Array
+
+
+def _components(field: str, value: Sequence[float | None], dim: int) -> tuple[Array, Array]:
+    if isinstance(value, (str, bytes)) or len(value) != dim:
+        raise InputError(field, value, f"{dim} components, each a number or None (free)")
+    mask = np.array([v is not None for v in value])
+    vals = np.array(
+        [check_finite(f"{field}[{k}]", v) if v is not None else 0.0 for k, v in enumerate(value)]
+    )
+    if not mask.any():
+        raise InputError(field, value, "at least one prescribed (not None) component")
+    return mask, vals
+
+
+def resolve_kinematic(bc: Displacement | Velocity, X: Array, idx: Array) -> Constraint:
+    """Turn a Displacement/Velocity into a Constraint over particles ``idx``."""
+    dim = X.shape[1]
+    name = bc.region.name
+    if isinstance(bc, Velocity):
+        mask, vals = _components(f"velocity[{name}].value", bc.value, dim)
+        return Constraint(
+            name, "velocity", idx, np.tile(mask, (idx.size, 1)), np.tile(vals, (idx.size, 1))
+        )
+    ramp_time = check_finite(f"displacement[{name}].ramp_time", bc.ramp_time)
+    if ramp_time < 0:
+        raise InputError(f"displacement[{name}].ramp_time", bc.ramp_time, "a time >= 0 s")
+    if callable(bc.value):
+        comps = range(dim) if bc.components is None else list(bc.components)
+        if any(c not in range(dim) for c in comps):
+            raise InputError(
+                f"displacement[{name}].components", bc.components, f"indices in 0..{dim - 1}"
+            )
+        target = np.asarray(bc.value(X[idx]), float).reshape(idx.size, dim)
+        if not np.all(np.isfinite(target)):
+            raise InputError(
+                f"displacement[{name}].value", "non-finite values", "finite displacements in m"
+            )
+        mask = np.zeros((idx.size, dim), bool)
+        mask[:, list(comps)] = True
+        return Constraint(name, "displacement", idx, mask, np.where(mask, target, 0.0), ramp_time)
+    mask, vals = _components(f"displacement[{name}].value", bc.value, dim)
+    return Constraint(
+        name,
+        "displacement",
+        idx,
+        np.tile(mask, (idx.size, 1)),
+        np.tile(vals, (idx.size, 1)),
+        ramp_time,
+    )
+
+
+def resolve_load(bc: Traction | Pressure, idx: Array, particle_area: float, normals: Array) -> Load:
+    """Turn a Traction/Pressure into nodal forces [N] on particles ``idx``."""
+    name = bc.region.name
+    dim = normals.shape[1]
+    area = particle_area
+    if bc.total_area is not None:
+        area = float(bc.total_area) / idx.size
+        if not area > 0:
+            raise InputError(
+                f"traction[{name}].total_area", bc.total_area, "an area > 0 (m^2; m in 2-D)"
+            )
+    if isinstance(bc, Pressure):
+        p = check_finite(f"pressure[{name}].pressure", bc.pressure)
+        if bc.normal is None:
+            n = normals[idx]
+        else:
+            n0 = np.asarray(bc.normal, float)
+            if n0.shape != (dim,) or not np.all(np.isfinite(n0)) or np.linalg.norm(n0) == 0:
+                raise InputError(
+                    f"pressure[{name}].normal", bc.normal, f"{dim} finite numbers, not all 0"
+                )
+            n = np.tile(n0 / np.linalg.norm(n0), (idx.size, 1))
+        return Load(name, idx, -p * area * n)
+    t = np.asarray(bc.traction, float)
+    if t.shape != (dim,) or not np.all(np.isfinite(t)):
+        raise InputError(
+            f"traction[{name}].traction", bc.traction, f"{dim} finite components in Pa"
+        )
+    return Load(name, idx, np.tile(t * area, (idx.size, 1)))

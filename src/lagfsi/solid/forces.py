@@ -1,0 +1,167 @@
+"""Every force on the solid's particles, evaluated in one fixed order (:class:`ForceEvaluator`).
+
+1. bonded (linked) particles: the solid's internal forces (correspondence or pair bonds);
+2. unlinked particles: repulsion on overlap only (:mod:`lagfsi.solid.contact`);
+3. rigid bodies: penalty contact and the reaction on each body
+   (:mod:`lagfsi.solid.rigid_contact`);
+4. external loads, body force, and a force from outside the solid held over a step (the
+   fluid's interface force in a coupled run), then a = f / m.
+
+Forces in N, accelerations in m/s^2; 2-D forces are per the model's thickness.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .contact import ContactList, contact_forces
+from .correspondence import (
+    STRAIN_KINDS,
+    add_viscous_stress,
+    correspondence_forces,
+    displacement_gradient,
+    stress_times_kinv,
+)
+from .model import Model
+from .pair_bond import pair_bond_forces
+from .rigid_contact import rigid_contact_forces, rigid_reaction_sums
+from .state import State
+
+Array = np.ndarray
+
+
+class ForceEvaluator:
+    """Evaluates every force on the particles, in a fixed order, into the state's work arrays."""
+
+    def __init__(self, model: Model) -> None:
+        self.model = model
+        self.strain = STRAIN_KINDS[model.options.strain]
+        self.contacts = ContactList(
+            model.size, skin=0.5 * model.dx, bonds=(model.bond_offsets, model.bond_indices)
+        )
+        self.k_contact = model.contact_stiffness  # (N,) [N/m], computed once
+        self.constant_ext = np.zeros((model.n, model.dim))
+        for load in model.loads:
+            np.add.at(self.constant_ext, load.idx, load.force)
+        if model.body_accel.shape[0] == model.n:
+            self.constant_ext += model.mass[:, None] * model.body_accel
+        # rigid contact: half-sizes, normal penalties and per-body scratch (force, point), only
+        # allocated with rigid bodies (56 bytes per particle in 3-D)
+        scratch = model.n if model.rigid else 0
+        self.r_c = 0.5 * model.size[:scratch]
+        k_cube = model.p_modulus * model.size ** (model.dim - 2) * model.thickness
+        self.k_n = [r.contact.stiffness * k_cube for r in model.rigid]
+        self.f_body = np.zeros((scratch, model.dim))
+        self.points = np.zeros((scratch, model.dim))
+        self.rigid_touching = np.zeros(len(model.rigid), np.int64)
+        # Kelvin–Voigt damping: eta = beta dx / c_P [s] and the velocity-gradient work arrays
+        beta = model.options.viscosity
+        c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
+        self.eta = beta * model.dx / c_p
+        shape = (model.n, model.dim, model.dim) if beta > 0 else (0, model.dim, model.dim)
+        self.Hdot = np.zeros(shape)
+        self.Mdot = np.zeros(shape)
+
+    def bonded_forces(self, state: State) -> None:
+        """The solid's internal forces between linked particles, into ``state.f_int``."""
+        m = self.model
+        if m.options.model == "correspondence":
+            # the hourglass moment M is gathered into A's slot; the stress pass reads it there
+            # and overwrites it with A (no P array: a state array less per particle)
+            displacement_gradient(
+                m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                m.weight_class, m.Kinv, m.E, state.H, state.A,
+            )  # fmt: skip
+            stress_times_kinv(
+                state.H, m.Kinv, m.lam, m.G, self.strain, m.hourglass_moment,
+                m.options.hourglass, state.A,
+            )  # fmt: skip
+            if self.eta > 0.0:
+                # the velocity gradient by the same corrected sum (its hourglass part unused)
+                displacement_gradient(
+                    m.X, state.v, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                    m.weight_class, m.Kinv, m.E, self.Hdot, self.Mdot,
+                )  # fmt: skip
+                add_viscous_stress(state.H, self.Hdot, m.Kinv, m.lam, m.G, self.eta, state.A)
+            correspondence_forces(
+                m.X,
+                state.u,
+                m.volume,
+                m.bond_offsets,
+                m.bond_indices,
+                m.weight_table,
+                m.weight_class,
+                state.H,
+                state.A,
+                m.E,
+                m.options.hourglass,
+                state.f_int,
+            )
+        else:
+            pair_bond_forces(
+                m.X,
+                state.u,
+                m.volume,
+                m.bond_offsets,
+                m.bond_indices,
+                m.pair_c,
+                m.pair_beta,
+                m.face_bond2,
+                m.h,
+                state.f_int,
+            )
+
+    def __call__(self, state: State, external: Array | None = None) -> None:
+        """Every force at the state's displacements and velocities, into its work arrays, and
+        the acceleration ``state.a``. ``external`` (N, dim) [N]: a force from outside the solid
+        model, held fixed over the step (the fluid's interface force over a coupled sub-cycle,
+        :mod:`lagfsi.fsi.simulation`), added to the loads."""
+        m = self.model
+        # 1. bonded (linked) particles: the solid's internal forces
+        self.bonded_forces(state)
+        # 2. unlinked particles: repulsion on overlap only
+        x = state.positions(m.X)
+        self.contacts.update(x)
+        state.f_contact[:] = 0.0
+        contact_forces(
+            x,
+            m.size,
+            self.k_contact,
+            self.contacts.offsets,
+            self.contacts.indices,
+            m.bond_offsets,
+            m.bond_indices,
+            state.f_contact,
+        )
+        # 3. rigid bodies: penalty contact with the particles; the reaction on each body
+        if m.rigid:
+            self._rigid(state, x)
+        # 4. external loads and body force
+        state.f_ext[:] = self.constant_ext
+        if external is not None:
+            state.f_ext += external
+        state.a[:] = state.force / m.mass[:, None]
+
+    def _rigid(self, state: State, x: Array) -> None:
+        m = self.model
+        state.f_rigid[:] = 0.0
+        friction = state.x_last.shape[0] == m.n
+        x_last = state.x_last if friction else x
+        for b, body in enumerate(m.rigid):
+            c = body.contact
+            mu = c.friction if friction else 0.0
+            self.rigid_touching[b] = rigid_contact_forces(
+                x, self.r_c, self.k_n[b], c.tangential_stiffness, mu, body.kind, body.params,
+                body.members, body.bound, state.rb_x[b], state.rb_Q[b], x_last,
+                state.rb_x_last[b], state.rb_Q_last[b], state.rb_slip[b], self.f_body,
+                self.points,
+            )  # fmt: skip
+            # f_rigid += the body's forces; the reaction on the body, -sum f_i, and its torque
+            rigid_reaction_sums(
+                self.f_body, self.points, state.rb_x[b], state.f_rigid, state.rb_force[b],
+                state.rb_torque[b],
+            )  # fmt: skip
+        if friction:
+            state.x_last[:] = x
+        state.rb_x_last[:] = state.rb_x
+        state.rb_Q_last[:] = state.rb_Q

@@ -1,0 +1,69 @@
+"""Materials: an isotropic linear-elastic solid, its Lamé constants and wave speeds (SI)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import InputError, as_number, check_positive
+
+
+@dataclass(frozen=True)
+class ElasticSolid:
+    """Isotropic elastic solid.
+
+    Attributes:
+        E: Young's modulus [Pa], > 0.
+        nu: Poisson's ratio [-], in (-1, 0.5).
+        rho: density [kg/m^3], > 0.
+        name: a label used in output.
+
+    Lamé constants (reference: any elasticity text, e.g. Timoshenko & Goodier):
+    lambda = E nu / ((1 + nu)(1 - 2 nu)), G = E / (2 (1 + nu)), K = E / (3 (1 - 2 nu)).
+    """
+
+    E: float
+    nu: float
+    rho: float
+    name: str = "solid"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "E", check_positive(f"material[{self.name}].E", self.E))
+        object.__setattr__(self, "rho", check_positive(f"material[{self.name}].rho", self.rho))
+        nu = as_number(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
+        if not math.isfinite(nu) or not -1.0 < nu < 0.5:
+            raise InputError(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
+        object.__setattr__(self, "nu", nu)
+
+    @property
+    def lam(self) -> float:
+        """First Lamé constant lambda [Pa] (3-D and plane strain)."""
+        return self.E * self.nu / ((1.0 + self.nu) * (1.0 - 2.0 * self.nu))
+
+    @property
+    def G(self) -> float:
+        """Shear modulus G [Pa]."""
+        return self.E / (2.0 * (1.0 + self.nu))
+
+    @property
+    def K(self) -> float:
+        """Bulk modulus K [Pa]."""
+        return self.E / (3.0 * (1.0 - 2.0 * self.nu))
+
+    def lam_for(self, plane: str) -> float:
+        """Lambda to use on the model's tensors [Pa].
+
+        ``plane`` is "3d", "strain" (plane strain: the 3-D lambda on 2x2 tensors) or
+        "stress" (plane stress: lambda* = 2 lambda G / (lambda + 2 G)).
+        """
+        if plane == "stress":
+            return 2.0 * self.lam * self.G / (self.lam + 2.0 * self.G)
+        return self.lam
+
+    def p_wave_speed(self, plane: str = "3d") -> float:
+        """Fastest elastic wave speed c_P = sqrt((lambda + 2G)/rho) [m/s] for the model's mode."""
+        return math.sqrt((self.lam_for(plane) + 2.0 * self.G) / self.rho)
+
+
+#: The paper's steel: E = 207 GPa, nu = 0.3, rho = 7800 kg/m^3.
+STEEL = ElasticSolid(E=207e9, nu=0.3, rho=7800.0, name="steel")

@@ -1,0 +1,204 @@
+"""Running a model: dynamic runs (velocity Verlet) and quasi-static solves (dynamic relaxation).
+
+The run loop watches for blow-ups: a non-finite value or a Courant violation stops the run
+with a :class:`~lagfsi.errors.SimulationError` naming the particle, the time and the likely
+cause, and the simulation's state is rolled back to the last good check.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError, SimulationError
+from . import rigid_motion as rb
+from .forces import ForceEvaluator
+from .integrate import (
+    DEFAULT_SAFETY,
+    MAX_COURANT,
+    Relaxation,
+    check_dt,
+    constrained_mask,
+    contact_omega2,
+    impose_kinematics,
+    stable_time_step,
+    verlet_step,
+)
+from .model import Model
+from .state import State
+
+Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class StaticInfo:
+    """Outcome of a quasi-static solve."""
+
+    converged: bool
+    iterations: int
+    residual: float  # ||free-component force|| / ||load|| at the end
+    wall_time_s: float
+
+
+class Simulation:
+    """A model and its evolving state.
+
+    ``dt`` [s]: the time step; default ``safety * dx / c_P``. A ``dt`` above the stable step
+    is refused. ``log``: where progress lines go (``print`` by default; None for silence).
+    """
+
+    def __init__(
+        self,
+        model: Model,
+        dt: float | None = None,
+        safety: float = DEFAULT_SAFETY,
+        log: Callable[[str], None] | None = print,
+        check_every: int = 50,
+    ) -> None:
+        self.model = model
+        self.dt = check_dt(model, dt, safety)
+        self.log = log or (lambda _msg: None)
+        self.check_every = int(check_every)
+        friction = any(r.contact.friction > 0 for r in model.rigid)
+        self.state = State.at_rest(model.n, model.dim, len(model.rigid), friction)
+        rb.init_state(model, self.state)
+        self.forces = ForceEvaluator(model)
+        self.free = (~constrained_mask(model)).astype(float)
+        c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
+        self.log(model.describe())
+        if model.rigid:
+            w_c = float(np.sqrt(contact_omega2(model)))
+            self.log(
+                f"time step: c_P = {c_p:.1f} m/s, rigid contact omega_c = {w_c:.4g} 1/s, stable "
+                f"dt = {safety:g} * 2 / sqrt((2 c_P / dx)^2 + omega_c^2) = {self.dt:.4g} s"
+            )
+        else:
+            self.log(
+                f"time step: c_P = {c_p:.1f} m/s, stable dt = {safety:g} * dx / c_P = {self.dt:.4g} s"
+            )
+        rb.impose(model, self.state, 0.0, 0.0)
+        impose_kinematics(model, self.state, 0.0)
+        self.forces(self.state)
+        self._good = self.state.snapshot()
+
+    # -- dynamic --------------------------------------------------------------------------
+    def run(
+        self,
+        steps: int | None = None,
+        t_end: float | None = None,
+        callback: Callable[[Simulation], None] | None = None,
+        every: int = 1,
+    ) -> State:
+        """Advance by ``steps`` steps or to time ``t_end`` [s]; ``callback(sim)`` every ``every`` steps."""
+        if (steps is None) == (t_end is None):
+            raise InputError("run", (steps, t_end), "exactly one of steps or t_end")
+        if steps is None:
+            n_steps = int(np.ceil((t_end - self.state.t) / self.dt - 1e-9))
+        else:
+            n_steps = int(steps)
+        if n_steps < 0:
+            raise InputError("steps", n_steps, "a number of steps >= 0")
+        for k in range(n_steps):
+            try:
+                verlet_step(self.model, self.state, self.forces, self.dt, self.free)
+            except SimulationError as exc:  # e.g. the neighbour search saw a particle fly off
+                self._fail(f"{exc} (at t = {self.state.t:.6g} s, step {self.state.step})")
+            if (k + 1) % self.check_every == 0 or k + 1 == n_steps:
+                self._check()
+            if callback is not None and (k + 1) % every == 0:
+                callback(self)
+        return self.state
+
+    def _check(self) -> None:
+        s, m = self.state, self.model
+        bad = ~(np.all(np.isfinite(s.u), axis=1) & np.all(np.isfinite(s.v), axis=1))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            self._fail(
+                f"particle {i} (reference position {m.X[i].tolist()}) has a non-finite "
+                f"displacement or velocity at t = {s.t:.6g} s (step {s.step}); likely cause: "
+                "the time step is too large for the stiffness, or a contact overlap too deep"
+            )
+        if m.rigid and not (np.all(np.isfinite(s.rb_x)) and np.all(np.isfinite(s.rb_v))):
+            b = int(np.flatnonzero(~np.all(np.isfinite(s.rb_x + s.rb_v), axis=1))[0])
+            self._fail(
+                f"rigid body {m.rigid[b].name!r} has a non-finite position or velocity at "
+                f"t = {s.t:.6g} s (step {s.step}); likely cause: the time step is too large for "
+                "the contact stiffness, or the body was driven too deep into the particles"
+            )
+        speed = np.sqrt(np.sum(s.v * s.v, axis=1))
+        i = int(np.argmax(speed))
+        rigid_speed = float(np.max(np.linalg.norm(s.rb_v, axis=1))) if m.rigid else 0.0
+        if self.dt > stable_time_step(m, MAX_COURANT, max(speed[i], rigid_speed)):
+            if rigid_speed > speed[i]:
+                self._fail(
+                    f"a rigid body moves at {rigid_speed:.4g} m/s at t = {s.t:.6g} s: the "
+                    f"Courant condition (dt <= {MAX_COURANT} of the stable step at that speed) "
+                    "is violated; slow the prescribed motion or lower the time step"
+                )
+            self._fail(
+                f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
+                f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
+                "gone unstable (time step too large, or a load too violent)"
+            )
+        self._good = s.snapshot()
+
+    def _fail(self, message: str) -> None:
+        self.state.restore(self._good)
+        self.forces(self.state)  # the work arrays of the good state
+        raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
+
+    # -- quasi-static -----------------------------------------------------------------------
+    def solve_static(
+        self,
+        tol: float = 1e-8,
+        max_iter: int = 200_000,
+        rigid_displacement: dict[str, Sequence[float]] | None = None,
+    ) -> StaticInfo:
+        """Dynamic relaxation to equilibrium under the final values of all conditions.
+
+        Rigid bodies are held at their final prescribed displacement, or at
+        ``rigid_displacement[name]`` [m] from their reference position if given (e.g. a disk
+        held at an indentation; solving again with another value continues from the current
+        state). Free rigid bodies are refused (they need a dynamic run).
+        Stops when ||f_free|| <= tol * ||f_load||, f_load being the forces on the prescribed
+        components (reactions), the applied loads and the rigid contact forces. Returns the
+        iterations used.
+        """
+        if not (0 < tol < 1):
+            raise InputError("tol", tol, "a relative tolerance in (0, 1)")
+        start = time.perf_counter()
+        s, free = self.state, self.free
+        relax = Relaxation(self.model, s, self.forces, self.dt, free, rigid_displacement)
+        res = self._residual()
+        it = 0
+        while res > tol and it < max_iter:
+            relax.step()
+            it += 1
+            if it % 10 == 0:
+                res = self._residual()
+            if it % self.check_every == 0:
+                if not np.all(np.isfinite(s.u)):
+                    self._fail(f"dynamic relaxation diverged at iteration {it}")
+                self._good = s.snapshot()
+        res = self._residual()
+        s.v[:] = 0.0
+        info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)
+        self.log(
+            f"static solve: {'converged' if info.converged else 'NOT converged'} in {it} iterations, "
+            f"residual {res:.3g} (tol {tol:g}), {info.wall_time_s:.2f} s"
+        )
+        return info
+
+    def _residual(self) -> float:
+        f = self.state.force
+        load = np.sqrt(np.sum((f * (1 - self.free)) ** 2)) + np.sqrt(np.sum(self.state.f_ext**2))
+        if self.model.rigid:
+            load += np.sqrt(np.sum(self.state.f_rigid**2))
+        free_norm = np.sqrt(np.sum((f * self.free) ** 2))
+        if load == 0.0:
+            return 0.0 if free_norm == 0.0 else np.inf
+        return float(free_norm / load)

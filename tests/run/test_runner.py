@@ -1,0 +1,141 @@
+"""Running case files: ParaView output read back independently, restarts bit for bit, Ctrl-C,
+progress and log, the run summary, `lagfsi info` and the validation report."""
+
+import copy
+import json
+import tomllib
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import lagfsi.run.common as runner_mod
+from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.cli import main
+from lagfsi.io import atomic_path
+from lagfsi.run.common import run_case
+from lagfsi.solid.simulation import Simulation
+from tests.helpers import read_vtu as _read_vtu
+
+BASE = tomllib.loads((CASES_DIR / "cantilever.toml").read_text())
+
+
+def _case(steps, every=0, checkpoint_every=0):
+    d = copy.deepcopy(BASE)
+    d["simulation"]["steps"] = steps
+    d["output"].update(every=every, checkpoint_every=checkpoint_every)
+    return Case.from_dict(d)
+
+
+def test_vtk_series_reads_back_with_the_vtk_library(tmp_path):
+    case = _case(300, every=100)
+    run_case(case, str(tmp_path), quiet=True)
+    ref = Simulation(case.build(), log=None)
+    ref.run(steps=300)
+    n, fields = _read_vtu(tmp_path / "particles_00000300.vtu")
+    assert n == ref.model.n
+    assert np.array_equal(fields["displacement"][:, :2], ref.state.u)
+    assert fields["stress"].shape == (n, 9) and np.all(np.isfinite(fields["von_mises"]))
+    entries = ET.parse(tmp_path / "particles.pvd").getroot().findall(".//DataSet")
+    assert [e.get("file") for e in entries] == [
+        f"particles_{k:08d}.vtu" for k in (0, 100, 200, 300)
+    ]
+    times = [float(e.get("timestep")) for e in entries]
+    assert times == sorted(times) and times[-1] == pytest.approx(ref.state.t)
+    rows = (tmp_path / "series.csv").read_text().splitlines()
+    assert rows[0].startswith("step,time_s,reaction_clamp_x_N") and len(rows) == 5
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["status"] == "finished" and summary["step"] == 300
+
+
+def test_restart_is_bit_identical_to_an_uninterrupted_run(tmp_path):
+    whole = tmp_path / "whole"
+    run_case(_case(400), str(whole), quiet=True)
+    half = tmp_path / "half"
+    run_case(_case(200, checkpoint_every=200), str(half), quiet=True)
+    resumed = tmp_path / "resumed"
+    run_case(_case(400), str(resumed), restart=str(half / "checkpoint.npz"), quiet=True)
+    _, a = _read_vtu(whole / "particles_00000400.vtu")
+    _, b = _read_vtu(resumed / "particles_00000400.vtu")
+    for key in ("displacement", "velocity", "force"):
+        assert np.array_equal(a[key], b[key]), key
+
+
+def test_ctrl_c_writes_a_checkpoint_that_resumes_exactly(tmp_path, monkeypatch):
+    whole = tmp_path / "whole"
+    run_case(_case(300, every=100), str(whole), quiet=True)
+    calls = {"n": 0}
+    real_run = Simulation.run
+
+    def interrupted(self, *a, **k):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return real_run(self, *a, **k)
+
+    monkeypatch.setattr(runner_mod.Simulation, "run", interrupted)
+    out = tmp_path / "cut"
+    with pytest.raises(KeyboardInterrupt):
+        run_case(_case(300, every=100), str(out), quiet=True)
+    monkeypatch.setattr(runner_mod.Simulation, "run", real_run)
+    assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    run_case(_case(300, every=100), str(out), restart=str(out / "checkpoint.npz"), quiet=True)
+    _, a = _read_vtu(whole / "particles_00000300.vtu")
+    _, b = _read_vtu(out / "particles_00000300.vtu")
+    assert np.array_equal(a["displacement"], b["displacement"])
+    # the continued run kept the frames and series rows written before the interruption
+    files = [e.get("file") for e in ET.parse(out / "particles.pvd").getroot().iter("DataSet")]
+    assert files == [f"particles_{k:08d}.vtu" for k in (0, 100, 200, 300)]
+    assert (out / "series.csv").read_text() == (whole / "series.csv").read_text()
+
+
+def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
+    target = tmp_path / "f.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError), atomic_path(str(target)) as tmp:
+        with open(tmp, "w") as fh:
+            fh.write("half-written")
+        raise RuntimeError("killed")
+    assert target.read_text() == "old"
+    assert list(tmp_path.iterdir()) == [target]
+
+
+def test_cli_run_quiet_logs_progress_to_file(tmp_path):
+    res = CliRunner().invoke(
+        main, ["run", str(CASES_DIR / "shear.toml"), "--out", str(tmp_path), "--quiet"]
+    )
+    assert res.exit_code == 0, res.output
+    assert "static solve" not in res.output
+    log = (tmp_path / "run.log").read_text()
+    assert "stable dt" in log and "static solve: converged" in log
+
+
+def test_unwritable_output_folder_is_a_clear_error(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    res = CliRunner().invoke(
+        main, ["run", str(CASES_DIR / "shear.toml"), "--out", str(blocker / "sub")]
+    )
+    assert res.exit_code != 0 and "output folder" in res.output
+
+
+def test_info_prints_counts_steps_memory_and_methods():
+    res = CliRunner().invoke(main, ["info", str(CASES_DIR / "cantilever.toml")])
+    assert res.exit_code == 0, res.output
+    for text in (
+        "160 particles",
+        "dt =",
+        "12000 steps",
+        "estimated run time",
+        "MiB",
+        "correspondence",
+    ):
+        assert text in res.output
+
+
+def test_validate_report_writes_markdown(tmp_path):
+    res = CliRunner().invoke(main, ["validate", "shear", "--report", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    md = (tmp_path / "report.md").read_text()
+    assert "| shear | tau |" in md and "paper.tau" in md
