@@ -17,43 +17,42 @@ import os as _os
 # little here. Set OMP_WAIT_POLICY yourself (before importing lagfsi) to override.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from .core.geometry import (
-    Annulus,
-    Box,
-    Disk,
-    Region,
-    all_region,
-    box_region,
-    face_region,
-    slab_region,
-)
+from .core import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
 from .errors import InputError, SimulationError
-from .solid.conditions import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
-from .solid.material import STEEL, ElasticSolid
-from .solid.model import Model, ModelBuilder, SolidOptions
-from .solid.results import (
+from .solid import (
+    STEEL,
+    BodyForce,
+    Displacement,
+    ElasticSolid,
+    Free,
+    HalfSpace,
+    Model,
+    ModelBuilder,
+    ParticleRigid,
+    Prescribed,
+    Pressure,
+    RigidBox,
+    RigidContact,
+    RigidCylinder,
+    RigidDisk,
+    RigidSphere,
+    Simulation,
+    SolidOptions,
+    State,
+    StaticInfo,
+    Traction,
+    Velocity,
     contact_pressure,
+    fixed,
     reaction,
     rigid_reaction,
+    roller,
     section_average,
     strain,
     strain_energy,
     stress,
     von_mises,
 )
-from .solid.rigid import (
-    Free,
-    HalfSpace,
-    ParticleRigid,
-    Prescribed,
-    RigidBox,
-    RigidContact,
-    RigidCylinder,
-    RigidDisk,
-    RigidSphere,
-)
-from .solid.simulation import Simulation, StaticInfo
-from .solid.state import State
 
 __version__ = "0.1.0"
 

@@ -1,14 +1,31 @@
-"""Command line: ``lagfsi run | info | validate``. A thin layer over the Python API
-(:mod:`lagfsi.case`, :mod:`lagfsi.runner`, :mod:`lagfsi.validation`)."""
+"""Command line: ``lagfsi run | info | validate | sweep | cases``. A thin layer over the Python
+API (:mod:`lagfsi.case`, :mod:`lagfsi.run`, :mod:`lagfsi.validation`)."""
 
 from __future__ import annotations
 
 import os
+import pathlib
 import sys
 
 import click
 
 from .errors import InputError, SimulationError
+
+
+def _case_path(case_file: str) -> pathlib.Path:
+    """A case file's path, or a built-in case's by name (``lagfsi run cantilever``)."""
+    p = pathlib.Path(case_file)
+    if p.exists() or p.suffix == ".toml" or os.sep in case_file:
+        return p
+    from .validation import cases
+
+    return cases.path(case_file)
+
+
+def _load(case_file: str):
+    from .case import Case
+
+    return Case.load(_case_path(case_file))
 
 
 @click.group()
@@ -18,7 +35,7 @@ def main() -> None:
 
 
 @main.command()
-@click.argument("case_file", type=click.Path(dir_okay=False))
+@click.argument("case_file")
 @click.option(
     "--out",
     "out_dir",
@@ -36,27 +53,24 @@ def main() -> None:
     "--quiet", is_flag=True, help="No progress on the terminal (the log file still gets it)."
 )
 def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -> None:
-    """Run a case file (TOML): ParaView series, CSV series, checkpoints, log and summary."""
-    from .case.solid import Case
-    from .run.common import run_case
+    """Run a case file (TOML, or a built-in case by name): ParaView series, CSV series,
+    checkpoints, log and summary."""
+    from .run import run_case
 
-    out_dir = out_dir or os.path.join("out", os.path.splitext(os.path.basename(case_file))[0])
+    out_dir = out_dir or os.path.join("out", _case_path(case_file).stem)
     try:
-        case = Case.load(case_file)
-        summary = run_case(case, out_dir, restart=restart, quiet=quiet)
+        summary = run_case(_load(case_file), out_dir, restart=restart, quiet=quiet)
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc
     except SimulationError as exc:
         raise click.ClickException(f"the run stopped: {exc}") from exc
     except KeyboardInterrupt:
-        click.echo(
-            f"interrupted: checkpoint in {out_dir}/checkpoint.npz "
-            f"(continue with --restart {out_dir}/checkpoint.npz)",
-            err=True,
-        )
-        sys.exit(130)
-    if summary.get("status") == "interrupted":
-        click.echo(f"interrupted: the state at the interruption is in {out_dir}", err=True)
+        ckpt = os.path.join(out_dir, "checkpoint.npz")
+        if os.path.exists(ckpt):
+            click.echo(f"interrupted: checkpoint in {ckpt} (continue with --restart {ckpt})",
+                       err=True)  # fmt: skip
+        else:
+            click.echo(f"interrupted: no checkpoint written (see {out_dir}/run.log)", err=True)
         sys.exit(130)
     if summary.get("status") == "not converged":
         click.echo("the static solve did not converge (see summary.json)", err=True)
@@ -64,20 +78,42 @@ def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -
 
 
 @main.command()
-@click.argument("case_file", type=click.Path(dir_okay=False))
+@click.argument("case_file")
 def info(case_file: str) -> None:
     """Print particle counts, time step, run-time and memory estimates, and the methods."""
-    from .case.solid import Case
-    from .run.info import describe_case
+    from .run import describe_case
 
     try:
-        click.echo(describe_case(Case.load(case_file)))
+        click.echo(describe_case(_load(case_file)))
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc
 
 
 @main.command()
+@click.option("--copy", "copy_to", type=click.Path(file_okay=False), default=None,
+              help="Copy the built-in case files into this folder.")  # fmt: skip
+def cases(copy_to: str | None) -> None:
+    """List the built-in case files (validation cases and examples); run one by name."""
+    from .validation import cases as builtin
+
+    for name in builtin.names():
+        p = builtin.path(name)
+        first = next(
+            (ln[1:].strip() for ln in p.read_text().splitlines() if ln.startswith("#")), ""
+        )
+        click.echo(f"{name:12s} {first}")
+    click.echo(f"\nfiles in {builtin.CASES_DIR}; run one with `lagfsi run NAME`", err=True)
+    if copy_to:
+        os.makedirs(copy_to, exist_ok=True)
+        for name in builtin.names():
+            target = os.path.join(copy_to, f"{name}.toml")
+            pathlib.Path(target).write_text(builtin.path(name).read_text())
+        click.echo(f"copied {len(builtin.names())} case files to {copy_to}", err=True)
+
+
+@main.command()
 @click.argument("case", required=False)
+@click.option("--full", is_flag=True, help="Run the whole validation suite (about 20 minutes).")
 @click.option(
     "--json",
     "json_path",
@@ -88,51 +124,74 @@ def info(case_file: str) -> None:
     "--report",
     "report_dir",
     type=click.Path(file_okay=False),
-    help="Write a Markdown report with PNG plots into this folder.",
+    default=None,
+    help="Write the report (Markdown, HTML, PNG plots) into this folder "
+    "(default: validation-report when no CASE is named).",
 )
-def validate(case: str | None, json_path: str | None, report_dir: str | None) -> None:
-    """Run a built-in validation CASE (all of them if none is named) and print the table.
+def validate(case: str | None, full: bool, json_path: str | None, report_dir: str | None) -> None:
+    """Check lagfsi against analytical references and print the table.
 
-    Exits with status 1 if any quantity misses its target.
+    Without CASE: the quick start (a few cases, under 2 minutes on 2 cores, with a summary
+    picture in the report folder); --full runs every case. Exits with status 1 if any
+    quantity misses its target.
     """
-    from .validation import CASES, format_table, run_case
-    from .validation.report import write_json_atomic
-    from .validation.report_md import write_report
+    from .validation import (
+        CASES,
+        QUICK,
+        format_table,
+        run_case,
+        summary_figure,
+        write_json_atomic,
+        write_report,
+    )
 
     if case is not None and case not in CASES:
         raise click.ClickException(
             f"case = {case!r} is not allowed: expected one of {sorted(CASES)}"
         )
-    names = [case] if case else list(CASES)
+    if case is not None and full:
+        raise click.ClickException("--full runs every case: name no CASE with it")
+    names = [case] if case else (list(CASES) if full else list(QUICK))
+    if case is None and report_dir is None:
+        report_dir = "validation-report"
+    what = case or ("the full validation suite" if full else "the quick start")
+    click.echo(f"lagfsi validate: {what} ({len(names)} case(s))", err=True)
     results = []
-    for name in names:
-        click.echo(f"running {name} ...", err=True)
-        try:
-            r = run_case(name, out_dir=report_dir)
-        except (InputError, SimulationError) as exc:
-            raise click.ClickException(f"{name}: {exc}") from exc
-        click.echo(f"  {name}: {'pass' if r.passed else 'FAIL'} in {r.wall_time_s:.1f} s", err=True)
-        results.append(r)
+    try:
+        for name in names:
+            click.echo(f"running {name} ...", err=True)
+            try:
+                r = run_case(name, out_dir=report_dir)
+            except (InputError, SimulationError) as exc:
+                raise click.ClickException(f"{name}: {exc}") from exc
+            state = "pass" if r.passed else "FAIL"
+            click.echo(f"  {name}: {state} in {r.wall_time_s:.1f} s", err=True)
+            results.append(r)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: reporting the {len(results)} case(s) finished", err=True)
     click.echo(format_table(results))
     if json_path:
         data = (
             results[0].to_dict()
-            if case
+            if case and results
             else {"cases": [r.to_dict() for r in results], "pass": all(r.passed for r in results)}
         )
         write_json_atomic(json_path, data)
         click.echo(f"wrote {json_path}", err=True)
-    if report_dir:
-        path = write_report(results, report_dir)
-        click.echo(f"wrote {path}", err=True)
+    if report_dir and results:
+        figure = summary_figure(results, os.path.join(report_dir, "summary.png"))
+        path = write_report(results, report_dir, summary=figure)
+        click.echo(f"wrote {path} and the picture {figure}", err=True)
     failed = [r.case for r in results if not r.passed]
     if failed:
         click.echo(f"targets missed in: {', '.join(failed)}", err=True)
         sys.exit(1)
+    if len(results) < len(names):
+        sys.exit(130)
 
 
 @main.command()
-@click.argument("case_file", type=click.Path(dir_okay=False, exists=True))
+@click.argument("case_file")
 @click.option(
     "--set",
     "sets",
@@ -172,16 +231,17 @@ def sweep(
     resume: bool,
 ) -> None:
     """Run every combination of case-file values on Dask and write one results table."""
-    from .run.sweep import parse_set, read_table
-    from .run.sweep import sweep as run_sweep
+    from .run import parse_set, read_table, run_sweep
 
-    name = os.path.splitext(os.path.basename(case_file))[0]
-    out_dir = out_dir or os.path.join("out", f"sweep-{name}")
     try:
+        path = _case_path(case_file)
+        out_dir = out_dir or os.path.join("out", f"sweep-{path.stem}")
+        if not path.is_file():
+            raise InputError("case file", str(path), "an existing TOML file or a built-in case")
         settings = dict(parse_set(s) for s in sets)
         rows = read_table(table) if table else None
         results = run_sweep(
-            case_file,
+            str(path),
             settings,
             rows,
             out_dir,

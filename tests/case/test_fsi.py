@@ -10,9 +10,10 @@ import os
 import numpy as np
 import pytest
 
-from lagfsi.case.solid import Case, builtin_case_dict
+from lagfsi.case import Case
 from lagfsi.errors import InputError
 from lagfsi.run.common import run_case
+from lagfsi.validation.cases import data as builtin_case_dict
 from lagfsi.validation.vessel import ATM, build_vessel
 
 
@@ -38,10 +39,13 @@ def test_vessel_case_builds_the_validated_set_up():
     [
         (lambda d: d.update(glue=1), "case.glue"),
         (lambda d: d["coupling"].update(method="glue"), "case.coupling.method"),
-        (lambda d: d["liquid"].pop("K"), "case.liquid"),
+        (lambda d: d["liquid"].pop("K"), "case.liquid.K/c0"),
         (lambda d: d["bodies"][0]["shape"].update(outer=-1.0), "case.bodies[0].shape.outer"),
-        (lambda d: d["fluid_bodies"][0].update(hydrostatic_surface=1.0), "case.fluid_bodies[0]"),
-        (lambda d: d["simulation"].update(end_time=1.0), "case.simulation"),
+        (
+            lambda d: d["fluid_bodies"][0].update(hydrostatic_surface=1.0),
+            "case.fluid_bodies[0].pressure",
+        ),
+        (lambda d: d["simulation"].update(end_time=1.0), "case.simulation.end_time"),
         (lambda d: d["coupling"].update(wall_acceleration="half"), "case.coupling.wall_acc"),
     ],
 )
@@ -66,7 +70,7 @@ def test_a_short_coupled_run_writes_its_outputs(tmp_path):
     assert np.all(np.abs(rows[:, 4:7]) < 1e-9)  # the vessel at rest keeps zero momentum
     assert rows[-1, 7] > 0  # the ring has started to move out
     assert json.load(open(os.path.join(out, "summary.json")))["physics"] == "fsi"
-    with pytest.raises(InputError, match="restart"):
+    with pytest.raises(InputError, match="restart"):  # not a checkpoint
         run_case(Case.from_dict(d), out, restart=os.path.join(out, "summary.json"), quiet=True)
 
 

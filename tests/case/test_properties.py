@@ -10,8 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import lagfsi as lf
-from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.case import Case
 from lagfsi.errors import InputError, SimulationError
+from lagfsi.validation.cases import CASES_DIR
 
 BASE = tomllib.loads((CASES_DIR / "cantilever.toml").read_text())
 BASE["simulation"]["steps"] = 20

@@ -9,11 +9,13 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from lagfsi.case.solid import CASES_DIR, Case, builtin_case_dict
+from lagfsi.case import Case
 from lagfsi.cli import main
 from lagfsi.errors import InputError
 from lagfsi.solid.rigid import ParticleRigid, RigidDisk
 from lagfsi.solid.simulation import Simulation
+from lagfsi.validation.cases import CASES_DIR
+from lagfsi.validation.cases import data as builtin_case_dict
 
 HERTZ = builtin_case_dict("hertz")
 

@@ -7,8 +7,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.case import Case
 from lagfsi.errors import InputError
+from lagfsi.validation.cases import CASES_DIR
 
 CASE_FILES = sorted(CASES_DIR.glob("*.toml"))
 BASE = tomllib.loads((CASES_DIR / "shear.toml").read_text())

@@ -17,9 +17,10 @@ import numpy as np
 import pytest
 
 import lagfsi as lf
-from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.case import Case
 from lagfsi.io import checkpoint
 from lagfsi.run.common import run_case
+from lagfsi.validation.cases import CASES_DIR
 
 BASE = tomllib.loads((CASES_DIR / "cantilever.toml").read_text())
 
@@ -40,7 +41,7 @@ def test_blow_up_writes_the_last_good_state_as_checkpoint_and_output(tmp_path):
     assert "particle" in msg and "t =" in msg and ("unstable" in msg or "left the domain" in msg)
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["status"] == "failed" and "particle" in summary["error"]
-    data = checkpoint.load(str(tmp_path / "checkpoint.npz"))
+    data = checkpoint.load(str(tmp_path / "checkpoint.npz"), "solid")[0]
     assert np.all(np.isfinite(data["state.u"])) and np.all(np.isfinite(data["state.v"]))
     assert int(data["scalar.step"]) == summary["step"] > 0
     frames = [e.get("file") for e in ET.parse(tmp_path / "particles.pvd").getroot().iter("DataSet")]
@@ -65,7 +66,8 @@ def test_same_case_is_bit_identical_on_repeat_and_with_one_or_two_threads():
 
 KILL_SCRIPT = textwrap.dedent("""
     import copy, sys, tomllib
-    from lagfsi.case import Case, CASES_DIR
+    from lagfsi.case import Case
+    from lagfsi.validation.cases import CASES_DIR
     from lagfsi.run import run_case
     d = tomllib.loads((CASES_DIR / "cantilever.toml").read_text())
     d["bodies"][0]["shape"]["counts"] = [160, 16]
@@ -97,7 +99,7 @@ def test_sigkill_during_output_leaves_the_previous_files_whole(tmp_path):
             r.SetFileName(str(out / f))
             r.Update()
             assert r.GetOutput().GetNumberOfPoints() == 160 * 16
-        data = checkpoint.load(str(out / "checkpoint.npz"))
+        data = checkpoint.load(str(out / "checkpoint.npz"), "solid")[0]
         assert data["state.u"].shape == (160 * 16, 2)
         rows = (out / "series.csv").read_text().splitlines()
         assert all(len(r.split(",")) == len(rows[0].split(",")) for r in rows)

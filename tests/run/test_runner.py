@@ -3,6 +3,7 @@ progress and log, the run summary, `lagfsi info` and the validation report."""
 
 import copy
 import json
+import signal
 import tomllib
 import xml.etree.ElementTree as ET
 
@@ -10,12 +11,14 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-import lagfsi.run.common as runner_mod
-from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.case import Case
 from lagfsi.cli import main
-from lagfsi.io import atomic_path
+from lagfsi.io import atomic_path, checkpoint
 from lagfsi.run.common import run_case
+from lagfsi.solid import simulation as solid_sim
+from lagfsi.solid.integrate import verlet_step
 from lagfsi.solid.simulation import Simulation
+from lagfsi.validation.cases import CASES_DIR
 from tests.helpers import read_vtu as _read_vtu
 
 BASE = tomllib.loads((CASES_DIR / "cantilever.toml").read_text())
@@ -65,29 +68,32 @@ def test_restart_is_bit_identical_to_an_uninterrupted_run(tmp_path):
 def test_ctrl_c_writes_a_checkpoint_that_resumes_exactly(tmp_path, monkeypatch):
     whole = tmp_path / "whole"
     run_case(_case(300, every=100), str(whole), quiet=True)
-    calls = {"n": 0}
-    real_run = Simulation.run
+    real_step = verlet_step
 
-    def interrupted(self, *a, **k):
-        calls["n"] += 1
-        if calls["n"] == 2:
-            raise KeyboardInterrupt
-        return real_run(self, *a, **k)
+    def signalled(model, state, *a, **k):
+        if state.step == 150:
+            signal.raise_signal(signal.SIGINT)  # arrives mid-step: the run stops after it
+        return real_step(model, state, *a, **k)
 
-    monkeypatch.setattr(runner_mod.Simulation, "run", interrupted)
+    monkeypatch.setattr(solid_sim, "verlet_step", signalled)
     out = tmp_path / "cut"
     with pytest.raises(KeyboardInterrupt):
         run_case(_case(300, every=100), str(out), quiet=True)
-    monkeypatch.setattr(runner_mod.Simulation, "run", real_run)
+    monkeypatch.setattr(solid_sim, "verlet_step", real_step)
     assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    assert int(checkpoint.load(str(out / "checkpoint.npz"), "solid")[0]["scalar.step"]) == 151
     run_case(_case(300, every=100), str(out), restart=str(out / "checkpoint.npz"), quiet=True)
     _, a = _read_vtu(whole / "particles_00000300.vtu")
     _, b = _read_vtu(out / "particles_00000300.vtu")
     assert np.array_equal(a["displacement"], b["displacement"])
-    # the continued run kept the frames and series rows written before the interruption
+    # the continued run kept the frames and series rows written before the interruption, and
+    # the frame and row of the state it stopped at
     files = [e.get("file") for e in ET.parse(out / "particles.pvd").getroot().iter("DataSet")]
-    assert files == [f"particles_{k:08d}.vtu" for k in (0, 100, 200, 300)]
-    assert (out / "series.csv").read_text() == (whole / "series.csv").read_text()
+    assert files == [f"particles_{k:08d}.vtu" for k in (0, 100, 151, 200, 300)]
+    rows = (out / "series.csv").read_text().splitlines()
+    ref = (whole / "series.csv").read_text().splitlines()
+    assert [r.split(",")[0] for r in rows[1:]] == ["0", "100", "151", "200", "300"]
+    assert [rows[k] for k in (0, 1, 2, 4, 5)] == ref
 
 
 def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):

@@ -9,11 +9,12 @@ import pytest
 from click.testing import CliRunner
 
 import tests.sweep_tasks as tasks
-from lagfsi.case.solid import CASES_DIR, Case
+from lagfsi.case import Case
 from lagfsi.cli import main
 from lagfsi.errors import InputError
 from lagfsi.run.common import run_case
 from lagfsi.run.sweep import apply, combinations, parse_set, sweep
+from lagfsi.validation.cases import CASES_DIR
 
 CASE = str(CASES_DIR / "shear.toml")
 SETTINGS = {"materials.steel.nu": [0.2, 0.3], "simulation.dx": [0.0234, 0.03]}

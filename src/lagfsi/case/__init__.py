@@ -1,7 +1,14 @@
-"""TOML case files -> checked options -> builders, for solid, fluid and coupled cases."""
+"""TOML case files -> checked tables -> builders, for solid, fluid and coupled cases.
+
+``Case.load(path)`` (or ``Case.from_dict(data, folder)``) reads a case file and picks its
+physics from ``[simulation] physics``: :class:`SolidCase`, :class:`FluidCase` or
+:class:`FSICase`. Each table is an options class declared once (:mod:`lagfsi.case.schema`);
+``docs/case-files.md`` is generated from them (:mod:`lagfsi.case.reference`).
+"""
 
 from .fluid import FluidCase
 from .fsi import FSICase
-from .solid import CASES_DIR, Case, builtin_case_dict
+from .schema import Case
+from .solid import SolidCase
 
-__all__ = ["CASES_DIR", "Case", "FSICase", "FluidCase", "builtin_case_dict"]
+__all__ = ["Case", "FSICase", "FluidCase", "SolidCase"]

@@ -1,233 +1,190 @@
-"""Fluid case files: TOML -> schema-checked configuration -> a WCSPH FluidModel.
+"""Fluid case files: TOML -> checked tables -> a WCSPH :class:`~lagfsi.fluid.FluidModel`.
 
-A fluid case file says ``physics = "fluid"`` in its ``[simulation]`` table (a solid case
-omits it or says "solid"); :meth:`lagfsi.case.Case.from_dict` hands it to :class:`FluidCase`.
-Its tables (SI units throughout; see ``cases/hydrostatic.toml``, ``dambreak.toml``,
-``poiseuille.toml``)::
-
-    [simulation]    physics = "fluid", dim, dx [m], end_time [s] or steps, dt [s] (fixed;
-                    default adaptive), gravity [m/s^2] (dim,), damping [1/s] and
-                    damping_time [s] (an artificial drag until damping_time, for settling)
-    [liquid]        rho0 [kg/m^3], K [Pa] or c0 [m/s] (exactly one), nu [m^2/s],
-                    eos = "linear" | "tait", gamma, p_background [Pa], name
-    [fluid]         the WCSPH method, lagfsi.fluid.FluidOptions: kernel, h_dx, density, delta,
-                    diffusion, viscosity, alpha, wall, wall_viscosity, lj_strength, lj_r0,
-                    wall_guard, clamp_pressure, cfl, skin
-    [[fluid_bodies]]  shape (the solid cases' shape schema), velocity [m/s] (dim,),
-                    hydrostatic_surface [m]: start at p = rho0 |g| (surface - y), y the last axis;
-                    or pressure [Pa]: a uniform initial gauge pressure; mass_at = "reference"
-                    (rho0 dx^dim per particle) or "initial" (rho_init dx^dim: filled at p)
-    [[walls]]       name, shape, velocity [m/s]: fixed wall particles filling the shape
-    [tank]          lower, upper [m], layers, top: walls around a box (FluidBuilder.add_tank)
-    [periodic]      x, y, z = [lower, upper] [m]: periodic axes
-    [output]        every (steps) or every_time [s] between VTK frames (0: initial and final
-                    only), vtk, walls (write the wall particles too), checkpoint_every
-                    (steps between checkpoints; 0: only on Ctrl-C / SIGTERM / a blow-up)
-
-Unknown keys, wrong types and out-of-range values are refused with an
-:class:`~lagfsi.errors.InputError` naming the field (e.g. ``case.liquid.c0``). The Python API
-(:class:`~lagfsi.fluid_model.FluidBuilder`) builds the same objects directly.
+A fluid case file says ``physics = "fluid"`` in its ``[simulation]`` table. Tables (SI units;
+see ``src/lagfsi/validation/cases/hydrostatic.toml``, ``dambreak.toml``, ``poiseuille.toml``
+and the generated reference ``docs/case-files.md``): ``[simulation]``, ``[liquid]``
+(:class:`~lagfsi.fluid.Fluid`), ``[fluid]`` (:class:`~lagfsi.fluid.FluidOptions`),
+``[[fluid_bodies]]``, ``[[walls]]``, ``[tank]``, ``[periodic]``, ``[output]``.
 """
 
 from __future__ import annotations
 
-import pathlib
-from typing import Annotated, Any, Literal
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
-from pydantic import Field, ValidationError, model_validator
 
+from ..core import NON_NEGATIVE, POSITIVE, Options, Range, option
 from ..errors import InputError
-from ..fluid.liquid import Fluid
-from ..fluid.model import FluidBuilder, FluidModel
-from ..fluid.options import FluidOptions
-from .solid import Case, Finite, PointsShape, PosFloat, Shape, Vec, _input_error, _Strict
+from ..fluid import Fluid, FluidBuilder, FluidModel, FluidOptions, FluidSimulation
+from .schema import Case, OutputSpec, PointsShape, ShapeSpec, Vec, build_shape, vector
 
-NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 AXES = ("x", "y", "z")
 
 
-class FluidSimulationSpec(_Strict):
-    physics: Literal["fluid"]
-    dim: Literal[2, 3]
-    dx: PosFloat
-    end_time: PosFloat | None = None
-    steps: Annotated[int, Field(gt=0)] | None = None
-    dt: PosFloat | None = None
-    gravity: Vec | None = None
-    damping: NonNeg = 0.0
-    damping_time: PosFloat | None = None
+@dataclass(frozen=True, kw_only=True)
+class FluidSimulationSpec(Options):
+    """The ``[simulation]`` table of a fluid case."""
 
-    @model_validator(mode="after")
-    def _one_end(self) -> FluidSimulationSpec:
+    physics: Literal["fluid"] = option(doc="the kind of case")
+    dim: Literal[2, 3] = option(doc="2 or 3 dimensions")
+    dx: float = option(doc="particle spacing", unit="m", range=POSITIVE)
+    end_time: float | None = option(None, "time to run to", unit="s", range=POSITIVE)
+    steps: int | None = option(None, "steps to run", range=Range(1, None))
+    dt: float | None = option(
+        None, "a fixed time step (none: adaptive, the minimum of the limits)", unit="s",
+        range=POSITIVE,
+    )  # fmt: skip
+    gravity: Vec | None = option(None, "gravity (dim components)", unit="m/s^2")
+    damping: float = option(
+        0.0, "an artificial drag until damping_time, for settling", unit="1/s", range=NON_NEGATIVE
+    )
+    damping_time: float | None = option(None, "when the drag is released", unit="s",
+                                        range=POSITIVE)  # fmt: skip
+
+    def check(self) -> None:
         if (self.end_time is None) == (self.steps is None):
-            raise ValueError("exactly one of end_time [s] or steps")
+            raise InputError(
+                f"{self.table}.end_time", (self.end_time, self.steps),
+                "exactly one of end_time [s] or steps",
+            )  # fmt: skip
         if self.damping > 0 and self.damping_time is None:
-            raise ValueError("damping_time [s] with damping: the time the drag is released")
-        if self.damping_time is not None and self.end_time is not None:
-            if self.damping_time > self.end_time:
-                raise ValueError("damping_time <= end_time")
-        return self
+            raise InputError(
+                f"{self.table}.damping_time", None,
+                "damping_time [s] with damping: the time the drag is released",
+            )  # fmt: skip
+        if None not in (self.damping_time, self.end_time) and self.damping_time > self.end_time:
+            raise InputError(f"{self.table}.damping_time", self.damping_time, "<= end_time")
 
 
-class LiquidSpec(_Strict):
-    name: str = "fluid"
-    rho0: PosFloat = 1000.0
-    K: PosFloat | None = None
-    c0: PosFloat | None = None
-    nu: NonNeg = 0.0
-    eos: Literal["linear", "tait"] = "linear"
-    gamma: PosFloat = 7.0
-    p_background: Finite = 0.0
+@dataclass(frozen=True, kw_only=True)
+class FluidBodySpec(Options):
+    """A ``[[fluid_bodies]]`` table: water filling a shape."""
 
-    @model_validator(mode="after")
-    def _k_or_c0(self) -> LiquidSpec:
-        if (self.K is None) == (self.c0 is None):
-            raise ValueError("exactly one of K [Pa] or c0 [m/s]")
-        return self
+    shape: ShapeSpec = option(doc="the shape the particles fill (a table with a type)")
+    velocity: Vec | None = option(None, "initial velocity", unit="m/s")
+    hydrostatic_surface: float | None = option(
+        None, "start at p = rho0 |g| (surface - y), y the last axis (gravity's)", unit="m"
+    )
+    pressure: float | None = option(None, "a uniform initial gauge pressure", unit="Pa")
+    mass_at: Literal["reference", "initial"] = option(
+        "reference",
+        "particle masses: rho0 dx^dim ('reference') or rho_init dx^dim ('initial': filled at p)",
+    )
 
-
-class MethodSpec(_Strict):
-    """The keys of :class:`lagfsi.fluid.FluidOptions` (its defaults when left out)."""
-
-    kernel: Literal["wendland_c2", "cubic_spline"] = "wendland_c2"
-    h_dx: Annotated[float, Field(ge=0.9, le=2.5)] = 1.5
-    density: Literal["continuity", "summation"] = "continuity"
-    delta: NonNeg = 0.1
-    diffusion: Literal["antuono", "molteni"] = "antuono"
-    viscosity: Literal["artificial", "laminar", "both"] = "artificial"
-    alpha: NonNeg = 0.02
-    wall: Literal["adami", "lennard_jones"] = "adami"
-    wall_viscosity: Literal["no_slip", "free_slip"] = "free_slip"
-    lj_strength: PosFloat | None = None
-    lj_r0: PosFloat = 1.0
-    wall_guard: bool = True
-    clamp_pressure: bool = False
-    cfl: Annotated[float, Field(gt=0, le=0.5)] = 0.25
-    skin: Annotated[float, Field(ge=0, le=1)] = 0.25
-
-
-class FluidBodySpec(_Strict):
-    shape: Shape
-    velocity: Vec | None = None
-    hydrostatic_surface: Finite | None = None  # m, along the last axis (gravity's)
-    pressure: Finite | None = None  # Pa, a uniform initial gauge pressure
-    mass_at: Literal["reference", "initial"] = "reference"  # FluidBuilder.add_fluid
-
-    @model_validator(mode="after")
-    def _one_pressure(self) -> FluidBodySpec:
+    def check(self) -> None:
         if self.pressure is not None and self.hydrostatic_surface is not None:
-            raise ValueError("pressure [Pa] or hydrostatic_surface [m], not both")
-        return self
+            raise InputError(
+                f"{self.table}.pressure",
+                self.pressure,
+                "pressure [Pa] or hydrostatic_surface [m], not both",
+            )
 
 
-class WallSpec(_Strict):
-    name: str
-    shape: Shape
-    velocity: Vec | None = None
+@dataclass(frozen=True, kw_only=True)
+class WallSpec(Options):
+    """A ``[[walls]]`` table: fixed wall particles filling a shape."""
+
+    name: str = option(doc="the wall's name")
+    shape: ShapeSpec = option(doc="the shape the wall particles fill (a table with a type)")
+    velocity: Vec | None = option(None, "a wall velocity (for the viscous terms)", unit="m/s")
 
 
-class TankSpec(_Strict):
-    lower: Vec
-    upper: Vec
-    layers: Annotated[int, Field(ge=1)] | None = None
-    top: bool = False
+@dataclass(frozen=True, kw_only=True)
+class TankSpec(Options):
+    """The ``[tank]`` table: walls around a box (FluidBuilder.add_tank)."""
+
+    lower: Vec = option(doc="inner lower corner", unit="m")
+    upper: Vec = option(doc="inner upper corner", unit="m")
+    layers: int | None = option(None, "wall layers (default: enough for the kernel's support)",
+                                range=Range(1, None))  # fmt: skip
+    top: bool = option(False, "close the tank with a lid")
 
 
-class PeriodicSpec(_Strict):
-    x: list[Finite] | None = None
-    y: list[Finite] | None = None
-    z: list[Finite] | None = None
+@dataclass(frozen=True, kw_only=True)
+class PeriodicSpec(Options):
+    """The ``[periodic]`` table: periodic axes, each [lower, upper]."""
+
+    x: Vec | None = option(None, "[lower, upper] along x", unit="m")
+    y: Vec | None = option(None, "[lower, upper] along y", unit="m")
+    z: Vec | None = option(None, "[lower, upper] along z", unit="m")
 
 
-class FluidOutputSpec(_Strict):
-    every: Annotated[int, Field(ge=0)] = 0  # steps between VTK frames
-    every_time: NonNeg = 0.0  # s between VTK frames (the first step at or past each mark)
-    vtk: bool = True
-    walls: bool = True
-    checkpoint_every: Annotated[int, Field(ge=0)] = 0  # steps between checkpoints (0: none)
+@dataclass(frozen=True, kw_only=True)
+class FluidOutputSpec(OutputSpec):
+    """The ``[output]`` table of a fluid case."""
 
-    @model_validator(mode="after")
-    def _one_cadence(self) -> FluidOutputSpec:
-        if self.every and self.every_time:
-            raise ValueError("every (steps) or every_time (s), not both")
-        return self
+    walls: bool = option(True, "write the wall particles into the frames too")
 
 
-class FluidCaseSpec(_Strict):
-    simulation: FluidSimulationSpec
-    liquid: LiquidSpec
-    fluid: MethodSpec = MethodSpec()
-    fluid_bodies: list[FluidBodySpec] = Field(min_length=1)
-    walls: list[WallSpec] = []
-    tank: TankSpec | None = None
-    periodic: PeriodicSpec = PeriodicSpec()
-    output: FluidOutputSpec = FluidOutputSpec()
+@dataclass(frozen=True, kw_only=True)
+class FluidCaseSpec(Options):
+    """A fluid case file."""
+
+    simulation: FluidSimulationSpec = option(doc="the run")
+    liquid: Fluid = option(doc="the liquid")
+    fluid_bodies: list[FluidBodySpec] = option(doc="[[fluid_bodies]] tables")
+    fluid: FluidOptions = option(factory=FluidOptions, doc="the WCSPH method")
+    walls: list[WallSpec] = option(factory=list, doc="[[walls]] tables")
+    tank: TankSpec | None = option(None, "walls around a box")
+    periodic: PeriodicSpec = option(factory=PeriodicSpec, doc="periodic axes")
+    output: FluidOutputSpec = option(factory=FluidOutputSpec, doc="what the run writes")
+
+    def check(self) -> None:
+        if not self.fluid_bodies:
+            raise InputError(f"{self.table}.fluid_bodies", [], "at least one fluid body")
 
 
 class FluidCase(Case):
-    """A checked fluid case: ``spec`` (FluidCaseSpec) and ``folder``; :meth:`build` -> model."""
+    """A checked fluid case: :meth:`build` makes the FluidModel, :meth:`simulation` its run."""
 
     physics = "fluid"
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any], folder: str | pathlib.Path = ".") -> FluidCase:
-        try:
-            spec = FluidCaseSpec.model_validate(data)
-        except ValidationError as exc:
-            raise _input_error(exc) from None
-        return cls(spec, pathlib.Path(folder))
-
-    def liquid(self) -> Fluid:
-        q = self.spec.liquid
-        return Fluid(
-            rho0=q.rho0, K=q.K, c0=q.c0, nu=q.nu, eos=q.eos, gamma=q.gamma,
-            p_background=q.p_background, name=q.name,
-        )  # fmt: skip
-
-    def options(self) -> FluidOptions:
-        return FluidOptions(**self.spec.fluid.model_dump())
+    SPEC = FluidCaseSpec
 
     def builder(self) -> FluidBuilder:
-        s = self.spec.simulation
+        spec = self.spec
+        s = spec.simulation
         dim, dx = s.dim, s.dx
-        gravity = None
-        if s.gravity is not None:
-            if len(s.gravity) != dim:
-                raise InputError("case.simulation.gravity", s.gravity, f"{dim} numbers in m/s^2")
-            gravity = list(s.gravity)
-        b = FluidBuilder(dim, dx, self.liquid(), gravity=gravity)
-        for axis, name in enumerate(AXES[:dim]):
-            span = getattr(self.spec.periodic, name)
+        gravity = None if s.gravity is None else list(
+            vector("case.simulation.gravity", s.gravity, dim, "numbers in m/s^2")
+        )  # fmt: skip
+        b = FluidBuilder(dim, dx, spec.liquid, gravity=gravity)
+        for axis, name in enumerate(AXES):
+            span = getattr(spec.periodic, name)
             if span is None:
                 continue
+            if axis >= dim:
+                raise InputError(f"case.periodic.{name}", span, f"an axis of a {dim}-D case")
             if len(span) != 2 or not span[1] > span[0]:
                 raise InputError(
                     f"case.periodic.{name}", span, "[lower, upper] in m, upper > lower"
                 )
             b.set_periodic(axis, span[0], span[1])
-        for name in AXES[dim:]:
-            if getattr(self.spec.periodic, name) is not None:
-                raise InputError(f"case.periodic.{name}", name, f"an axis of a {dim}-D case")
-        for k, body in enumerate(self.spec.fluid_bodies):
+        for k, body in enumerate(spec.fluid_bodies):
             field = f"case.fluid_bodies[{k}]"
-            shape = self._fluid_shape(body.shape, f"{field}.shape", dim, dx)
-            velocity = self._vector(f"{field}.velocity", body.velocity, dim)
+            shape = _fluid_shape(body.shape, f"{field}.shape", dim, dx)
+            velocity = None if body.velocity is None else list(
+                vector(f"{field}.velocity", body.velocity, dim, "numbers")
+            )  # fmt: skip
             pressure = None
             if body.hydrostatic_surface is not None:
-                pressure = self._hydrostatic(field, body.hydrostatic_surface, b.gravity)
+                pressure = _hydrostatic(field, body.hydrostatic_surface, b.gravity, spec.liquid)
             if body.pressure is not None:
                 p0 = body.pressure
                 pressure = lambda X, p0=p0: np.full(X.shape[0], p0)  # noqa: E731
             b.add_fluid(shape, velocity=velocity, pressure=pressure, mass_at=body.mass_at)
-        for k, w in enumerate(self.spec.walls):
+        for k, w in enumerate(spec.walls):
             field = f"case.walls[{k}]"
-            shape = self._fluid_shape(w.shape, f"{field}.shape", dim, dx)
-            b.add_wall(w.name, shape, velocity=self._vector(f"{field}.velocity", w.velocity, dim))
-        t = self.spec.tank
+            shape = _fluid_shape(w.shape, f"{field}.shape", dim, dx)
+            velocity = None if w.velocity is None else list(
+                vector(f"{field}.velocity", w.velocity, dim, "numbers")
+            )  # fmt: skip
+            b.add_wall(w.name, shape, velocity=velocity)
+        t = spec.tank
         if t is not None:
-            lo = self._vector("case.tank.lower", t.lower, dim)
-            hi = self._vector("case.tank.upper", t.upper, dim)
+            lo = vector("case.tank.lower", t.lower, dim, "numbers")
+            hi = vector("case.tank.upper", t.upper, dim, "numbers")
             if not all(h > low for low, h in zip(lo, hi, strict=True)):
                 raise InputError(
                     "case.tank.upper", t.upper, f"above lower = {t.lower} on every axis"
@@ -237,31 +194,29 @@ class FluidCase(Case):
 
     def build(self) -> FluidModel:
         """The FluidModel this case describes."""
-        return self.builder().build(self.options())
+        return self.builder().build(self.spec.fluid)
 
-    def _fluid_shape(self, shape, field: str, dim: int, dx: float):
-        if isinstance(shape, PointsShape):
-            raise InputError(f"{field}.type", "points", "a geometric shape (points are for solids)")
-        return self._shape(shape, field, dim, dx)
+    def simulation(self, log: Callable[[str], None] | None = None) -> FluidSimulation:
+        """The model and its FluidSimulation with the case's time step."""
+        return FluidSimulation(self.build(), dt=self.spec.simulation.dt, log=log)
 
-    @staticmethod
-    def _vector(field: str, v, dim: int):
-        if v is None:
-            return None
-        if len(v) != dim:
-            raise InputError(field, v, f"{dim} numbers")
-        return list(v)
 
-    def _hydrostatic(self, field: str, surface: float, gravity: np.ndarray):
-        """p(X) = rho0 |g| (surface - y) above the background [Pa], y the last coordinate;
-        the builder turns it into the density by the inverse EOS."""
-        up = gravity.size - 1
-        g = -float(gravity[up])
-        if not g > 0 or np.any(gravity[:up] != 0):
-            raise InputError(
-                f"{field}.hydrostatic_surface",
-                surface,
-                f"gravity along -axis {up} only (simulation.gravity = {gravity.tolist()})",
-            )
-        rho0 = self.spec.liquid.rho0
-        return lambda X: rho0 * g * (surface - X[:, up])
+def _fluid_shape(shape, field: str, dim: int, dx: float):
+    if isinstance(shape, PointsShape):
+        raise InputError(f"{field}.type", "points", "a geometric shape (points are for solids)")
+    return build_shape(shape, field, dim, dx)
+
+
+def _hydrostatic(field: str, surface: float, gravity: np.ndarray, liquid: Fluid):
+    """p(X) = rho0 |g| (surface - y) above the background [Pa], y the last coordinate; the
+    builder turns it into the density by the inverse EOS."""
+    up = gravity.size - 1
+    g = -float(gravity[up])
+    if not g > 0 or np.any(gravity[:up] != 0):
+        raise InputError(
+            f"{field}.hydrostatic_surface",
+            surface,
+            f"gravity along -axis {up} only (simulation.gravity = {gravity.tolist()})",
+        )
+    rho0 = liquid.rho0
+    return lambda X: rho0 * g * (surface - X[:, up])

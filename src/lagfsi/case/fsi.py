@@ -1,153 +1,151 @@
-"""Coupled (fluid–structure) case files: TOML -> schema-checked configuration -> a
+"""Coupled (fluid–structure) case files: TOML -> checked tables -> a
 :class:`~lagfsi.fsi.CoupledSimulation`.
 
-A coupled case file says ``physics = "fsi"`` in ``[simulation]``; :meth:`lagfsi.case.Case.
-from_dict` hands it to :class:`FSICase`. It holds a solid case's tables and a fluid case's
-tables side by side, with a few shared keys (SI units; see ``cases/vessel.toml``)::
-
-    [simulation]    physics = "fsi", dim, dx [m] (one spacing for both), plane, thickness [m]
-                    (2-D), end_time [s] or steps (fluid steps), dt [s] (a fixed fluid step;
-                    default the fluid's limits at the start), damping [1/s] (a drag on both,
-                    for runs to equilibrium), gravity [m/s^2] (dim,) on the fluid
-    [coupling]      method = "wall" | "repulsive", substeps, solid_safety, wall_acceleration
-                    = "solid" | "none", container (a shape the fluid must stay inside)
-    [solid], [materials.NAME], [[bodies]], [[regions]], [[conditions]]   as in a solid case
-    [liquid], [fluid], [[fluid_bodies]], [[walls]], [tank]                as in a fluid case;
-                    a fluid body may give ``pressure`` [Pa] (a uniform initial gauge pressure)
-                    and ``mass_at`` = "reference" | "initial"
-    [output]        every (fluid steps between VTK frames; 0: the first and last state only),
-                    vtk (write frames), walls (write the fixed walls into the fluid frames),
-                    probes = [{name, point}]: the solid particle nearest each reference point
-                    [m], its displacement in series.csv
-
-Errors name the field as in the solid and fluid case files (``case.bodies[0].shape``,
-``case.liquid.K``, ``case.coupling.method``).
+A coupled case file says ``physics = "fsi"`` in ``[simulation]``. It holds a solid case's
+tables and a fluid case's tables side by side, with a few shared keys (SI units; see
+``src/lagfsi/validation/cases/vessel.toml`` and ``docs/case-files.md``): ``[simulation]``
+(one dx for both; steps are fluid steps), ``[coupling]`` (:class:`~lagfsi.fsi.CouplingOptions`;
+its ``container`` a shape table), ``[solid]``, ``[materials.NAME]``, ``[[bodies]]``,
+``[[regions]]``, ``[[conditions]]`` as in a solid case, ``[liquid]``, ``[fluid]``,
+``[[fluid_bodies]]``, ``[[walls]]``, ``[tank]`` as in a fluid case, and ``[output]``.
 """
 
 from __future__ import annotations
 
+import math
 import pathlib
-from typing import Annotated, Any, Literal
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
 
-from pydantic import Field, ValidationError, model_validator
-
+from ..core import NON_NEGATIVE, POSITIVE, Options, Range, Shape, option
 from ..errors import InputError
-from .solid import Case, PosFloat, ProbeSpec, Shape, Vec, _input_error, _Strict
+from ..fluid import Fluid, FluidOptions
+from ..fsi import CoupledSimulation, CouplingOptions
+from ..solid import ElasticSolid, SolidOptions
+from .fluid import (
+    FluidBodySpec,
+    FluidCase,
+    FluidCaseSpec,
+    FluidSimulationSpec,
+    TankSpec,
+    WallSpec,
+)
+from .schema import Case, OutputSpec, ProbeSpec, RegionSpec, Vec, shape_converter
+from .solid import (
+    BodySpec,
+    ConditionSpec,
+    SolidCase,
+    SolidCaseSpec,
+    SolidSimulationSpec,
+    read_material,
+)
 
-NonNeg = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 
+@dataclass(frozen=True, kw_only=True)
+class FSISimulationSpec(Options):
+    """The ``[simulation]`` table of a coupled case."""
 
-class FSISimulationSpec(_Strict):
-    physics: Literal["fsi"]
-    dim: Literal[2, 3]
-    dx: PosFloat
-    plane: Literal["strain", "stress"] = "strain"
-    thickness: PosFloat = 1.0
-    end_time: PosFloat | None = None
-    steps: Annotated[int, Field(gt=0)] | None = None
-    dt: PosFloat | None = None
-    damping: NonNeg = 0.0
-    gravity: Vec | None = None
+    physics: Literal["fsi"] = option(doc="the kind of case")
+    dim: Literal[2, 3] = option(doc="2 or 3 dimensions")
+    dx: float = option(doc="particle spacing of the fluid and the solid alike", unit="m",
+                       range=POSITIVE)  # fmt: skip
+    plane: Literal["strain", "stress"] = option("strain", "2-D: plane strain or plane stress")
+    thickness: float = option(1.0, "2-D: the solid's depth", unit="m", range=POSITIVE)
+    end_time: float | None = option(None, "time to run to", unit="s", range=POSITIVE)
+    steps: int | None = option(None, "fluid steps to run", range=Range(1, None))
+    dt: float | None = option(
+        None, "a fixed fluid step (none: the fluid's limits at the start)", unit="s",
+        range=POSITIVE,
+    )  # fmt: skip
+    damping: float = option(0.0, "a drag on fluid and solid, for runs to equilibrium",
+                            unit="1/s", range=NON_NEGATIVE)  # fmt: skip
+    gravity: Vec | None = option(None, "gravity on the fluid", unit="m/s^2")
 
-    @model_validator(mode="after")
-    def _one_end(self) -> FSISimulationSpec:
+    def check(self) -> None:
         if (self.end_time is None) == (self.steps is None):
-            raise ValueError("exactly one of end_time [s] or steps")
-        return self
+            raise InputError(
+                f"{self.table}.end_time", (self.end_time, self.steps),
+                "exactly one of end_time [s] or steps",
+            )  # fmt: skip
 
 
-class CouplingSpec(_Strict):
-    """The keys of :class:`lagfsi.coupling.CouplingOptions`."""
+@dataclass(frozen=True, kw_only=True)
+class FSIOutputSpec(OutputSpec):
+    """The ``[output]`` table of a coupled case (frame cadences count fluid steps)."""
 
-    method: Literal["wall", "repulsive"] = "wall"
-    substeps: Annotated[int, Field(ge=1)] | None = None
-    solid_safety: Annotated[float, Field(gt=0, le=0.8)] = 0.3
-    wall_acceleration: Literal["solid", "none"] = "solid"
-    container: Shape | None = None
-
-
-class FSIOutputSpec(_Strict):
-    every: Annotated[int, Field(ge=0)] = 0
-    vtk: bool = True
-    walls: bool = True
-    probes: list[ProbeSpec] = []  # solid particles (nearest to each reference point) followed
+    walls: bool = option(True, "write the fixed walls into the fluid frames too")
+    probes: list[ProbeSpec] = option(
+        factory=list, doc="solid particles whose displacement [m] series.csv records"
+    )
 
 
-class FSICaseSpec(_Strict):
-    simulation: FSISimulationSpec
-    coupling: CouplingSpec = CouplingSpec()
-    # the solid's and the fluid's tables, checked by their own schemas (lagfsi.case,
-    # lagfsi.case_fluid) when the case is built
-    solid: dict[str, Any] = {}
-    materials: dict[str, Any]
-    bodies: list[Any] = Field(min_length=1)
-    regions: list[Any] = []
-    conditions: list[Any] = []
-    liquid: dict[str, Any]
-    fluid: dict[str, Any] = {}
-    fluid_bodies: list[Any] = Field(min_length=1)
-    walls: list[Any] = []
-    tank: dict[str, Any] | None = None
-    output: FSIOutputSpec = FSIOutputSpec()
+@dataclass(frozen=True, kw_only=True)
+class FSICaseSpec(Options):
+    """A coupled case file."""
+
+    simulation: FSISimulationSpec = option(doc="the run")
+    materials: dict[str, ElasticSolid] = option(doc="[materials.NAME] tables")
+    bodies: list[BodySpec] = option(doc="[[bodies]] tables (the solid)")
+    liquid: Fluid = option(doc="the liquid")
+    fluid_bodies: list[FluidBodySpec] = option(doc="[[fluid_bodies]] tables")
+    coupling: CouplingOptions = option(factory=CouplingOptions, doc="the coupling")
+    solid: SolidOptions = option(factory=SolidOptions, doc="the solid method")
+    regions: list[RegionSpec] = option(factory=list, doc="[[regions]] tables")
+    conditions: list[ConditionSpec] = option(factory=list, doc="[[conditions]] tables")
+    fluid: FluidOptions = option(factory=FluidOptions, doc="the WCSPH method")
+    walls: list[WallSpec] = option(factory=list, doc="[[walls]] tables")
+    tank: TankSpec | None = option(None, "walls around a box")
+    output: FSIOutputSpec = option(factory=FSIOutputSpec, doc="what the run writes")
+
+    def check(self) -> None:
+        for name in ("materials", "bodies", "fluid_bodies"):
+            if not getattr(self, name):
+                raise InputError(f"{self.table}.{name}", [], "at least one entry")
 
 
 class FSICase(Case):
-    """A checked coupled case: ``spec`` (FSICaseSpec), its solid and fluid parts as a
-    :class:`~lagfsi.case.Case` and a :class:`~lagfsi.case_fluid.FluidCase`; :meth:`build`."""
+    """A checked coupled case: its solid part (:class:`~lagfsi.case.solid.SolidCase`) and its
+    fluid part (:class:`~lagfsi.case.fluid.FluidCase`); :meth:`build` makes the run."""
 
     physics = "fsi"
+    SPEC = FSICaseSpec
 
-    def __init__(self, spec: FSICaseSpec, folder: pathlib.Path, text: str = "", name: str = "case"):
-        super().__init__(spec, folder, text, name)
-        from .fluid import FluidCase
-
+    def __init__(self, spec: FSICaseSpec, data: dict, folder: pathlib.Path, text: str = "",
+                 name: str = "case") -> None:  # fmt: skip
+        super().__init__(spec, data, folder, text, name)
         s = spec.simulation
-        solid = {
-            "simulation": {"dim": s.dim, "dx": s.dx, "plane": s.plane, "thickness": s.thickness,
-                           "mode": "dynamic", "steps": 1},
-            "solid": spec.solid, "materials": spec.materials, "bodies": spec.bodies,
-            "regions": spec.regions, "conditions": spec.conditions,
-        }  # fmt: skip
-        fluid: dict[str, Any] = {
-            "simulation": {"physics": "fluid", "dim": s.dim, "dx": s.dx, "steps": 1},
-            "liquid": spec.liquid, "fluid": spec.fluid, "fluid_bodies": spec.fluid_bodies,
-            "walls": spec.walls,
-        }  # fmt: skip
-        if s.gravity is not None:
-            fluid["simulation"]["gravity"] = s.gravity
-        if spec.tank is not None:
-            fluid["tank"] = spec.tank
-        self.solid_case = Case.from_dict(solid, folder)
-        self.fluid_case = FluidCase.from_dict(fluid, folder)
+        solid = SolidCaseSpec(
+            simulation=SolidSimulationSpec(dim=s.dim, dx=s.dx, plane=s.plane,
+                                           thickness=s.thickness, steps=1),
+            materials=spec.materials, bodies=spec.bodies, solid=spec.solid,
+            regions=spec.regions, conditions=spec.conditions,
+        )  # fmt: skip
+        fluid = FluidCaseSpec(
+            simulation=FluidSimulationSpec(physics="fluid", dim=s.dim, dx=s.dx, steps=1,
+                                           gravity=s.gravity),
+            liquid=spec.liquid, fluid_bodies=spec.fluid_bodies, fluid=spec.fluid,
+            walls=spec.walls, tank=spec.tank,
+        )  # fmt: skip
+        self.solid_case = SolidCase(solid, data, folder)
+        self.fluid_case = FluidCase(fluid, data, folder)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any], folder: str | pathlib.Path = ".") -> FSICase:
-        try:
-            spec = FSICaseSpec.model_validate(data)
-        except ValidationError as exc:
-            raise _input_error(exc) from None
-        return cls(spec, pathlib.Path(folder))
+    def converters(cls, data: dict, folder: pathlib.Path) -> dict[type, Callable]:
+        sim: Any = data.get("simulation", {})
+        dim = sim.get("dim", 2) if isinstance(sim, dict) else 2
+        dx = sim.get("dx", 1.0) if isinstance(sim, dict) else 1.0
+        return {ElasticSolid: read_material, Shape: shape_converter(dim, dx)}
 
-    def options(self):
-        from ..fsi.coupling import CouplingOptions
-
-        c = self.spec.coupling
-        s = self.spec.simulation
-        container = None
-        if c.container is not None:
-            container = self._shape(c.container, "case.coupling.container", s.dim, s.dx)
-        return CouplingOptions(
-            method=c.method, substeps=c.substeps, solid_safety=c.solid_safety,
-            container=container, wall_acceleration=c.wall_acceleration,
-        )  # fmt: skip
-
-    def build(self, log=None):
+    def build(self, log: Callable[[str], None] | None = None) -> CoupledSimulation:
         """The :class:`~lagfsi.fsi.CoupledSimulation` this case describes."""
-        from ..fsi.simulation import CoupledSimulation
-
         solid = self.solid_case.build()
         fluid = self.fluid_case.build()
-        return CoupledSimulation(solid, fluid, self.options(), dt=self.spec.simulation.dt, log=log)
+        return CoupledSimulation(
+            solid, fluid, self.spec.coupling, dt=self.spec.simulation.dt, log=log
+        )
+
+    simulation = build
 
     def steps(self, dt: float) -> int:
         """Fluid steps of the run [-] for the fluid step ``dt`` [s]."""
@@ -155,12 +153,6 @@ class FSICase(Case):
         if s.steps is not None:
             return s.steps
         n = round(s.end_time / dt)
-        return n if abs(n * dt - s.end_time) <= 1e-9 * s.end_time else int(s.end_time / dt) + 1
-
-
-def check_no_restart(restart: str | None) -> None:
-    """Coupled runs do not write checkpoints yet: refuse ``--restart`` for them."""
-    if restart is not None:
-        raise InputError(
-            "restart", restart, "no restart for a coupled (fsi) case: it writes no checkpoint yet"
+        return (
+            n if abs(n * dt - s.end_time) <= 1e-9 * s.end_time else math.floor(s.end_time / dt) + 1
         )

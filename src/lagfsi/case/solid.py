@@ -1,511 +1,351 @@
-"""Case files: TOML -> schema-checked configuration -> model and simulation.
+"""Solid case files: TOML -> checked tables -> a :class:`~lagfsi.solid.Model` and its
+:class:`~lagfsi.solid.Simulation`.
 
-A case file has these tables (SI units throughout; see ``cases/*.toml`` for examples)::
-
-    [simulation]   dim, plane, thickness, dx, mode ("static" | "dynamic"), end_time or steps,
-                   dt or safety, tol and max_iter (static)
-    [solid]        model, strain, horizon_dx, hourglass, contact_stiffness
-    [materials.NAME]  kind = "elastic", E, nu, rho
-    [[bodies]]     name, material, shape = {type = "box" | "disk" | "sphere" | "annulus" |
-                   "cylinder" | "polygon" | "union" | "difference" | "points", ...}
-    [[regions]]    name, type = "face" | "box" | "slab" | "all", ...
-    [[conditions]] type = "fixed" | "roller" | "displacement" | "affine_displacement" |
-                   "velocity" | "traction" | "pressure" | "body_force", ...
-    [output]       every, vtk, checkpoint_every, reactions, probes
-
-Unknown keys, wrong types and out-of-range values are refused with an
-:class:`~lagfsi.errors.InputError` naming the field (e.g. ``bodies[0].shape.radius``), the
-value, and what is allowed. The Python API builds the same objects directly.
+Tables (SI units; see ``src/lagfsi/validation/cases/*.toml`` and the generated reference
+``docs/case-files.md``): ``[simulation]``, ``[solid]`` (:class:`~lagfsi.solid.SolidOptions`),
+``[materials.NAME]`` (``kind = "elastic"``: :class:`~lagfsi.solid.ElasticSolid`),
+``[[bodies]]``, ``[[rigid_bodies]]`` (:mod:`lagfsi.case.rigid`), ``[[regions]]``,
+``[[conditions]]``, ``[output]``.
 """
 
 from __future__ import annotations
 
 import pathlib
-import tomllib
-from typing import Annotated, Any, Literal
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from ..core import geometry as geo
+from ..core import NON_NEGATIVE, POSITIVE, Options, Range, from_table, option
 from ..errors import InputError
-from ..solid import conditions as bcs
-from ..solid.material import ElasticSolid
-from ..solid.model import Model, ModelBuilder, SolidOptions
-from . import rigid as case_rigid
+from ..solid import (
+    DEFAULT_SAFETY,
+    DX_RANGE,
+    MAX_COURANT,
+    BodyForce,
+    Displacement,
+    ElasticSolid,
+    Model,
+    ModelBuilder,
+    Pressure,
+    Simulation,
+    SolidOptions,
+    Traction,
+    Velocity,
+    fixed,
+    roller,
+)
+from .rigid import RigidBodySpec, add_rigid_bodies
+from .schema import (
+    Case,
+    OutputSpec,
+    PointsShape,
+    ProbeSpec,
+    RegionSpec,
+    ShapeSpec,
+    Vec,
+    build_region,
+    build_shape,
+    read_points,
+    vector,
+)
 
-PosFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
-Vec = list[Finite]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=False)
-
-
-# -- simulation settings ----------------------------------------------------------------------
-class SimulationSpec(_Strict):
-    physics: Literal["solid", "fluid", "fsi"] = "solid"  # lagfsi.case_fluid, lagfsi.case_fsi
-    dim: Literal[2, 3]
-    plane: Literal["strain", "stress"] = "strain"
-    thickness: PosFloat = 1.0
-    dx: PosFloat
-    mode: Literal["static", "dynamic"] = "dynamic"
-    end_time: PosFloat | None = None
-    steps: Annotated[int, Field(gt=0)] | None = None
-    dt: PosFloat | None = None
-    safety: Annotated[float, Field(gt=0, le=0.8)] = 0.3
-    tol: Annotated[float, Field(gt=0, lt=1)] = 1e-8
-    max_iter: Annotated[int, Field(gt=0)] = 200_000
-
-
-class SolidSpec(_Strict):
-    model: Literal["correspondence", "pair_bond"] = "correspondence"
-    strain: Literal["svk", "linear"] = "svk"
-    horizon_dx: Annotated[float, Field(gt=1, le=4)] = 1.99
-    hourglass: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.5
-    contact_stiffness: PosFloat = 1.0
-    viscosity: Annotated[float, Field(ge=0, le=0.25, allow_inf_nan=False)] = 0.0
+#: The material laws by their ``kind`` in a ``[materials.NAME]`` table.
+MATERIAL_KINDS: dict[str, type] = {"elastic": ElasticSolid}
 
 
-class ElasticSpec(_Strict):
-    kind: Literal["elastic"] = "elastic"
-    E: PosFloat
-    nu: Annotated[float, Field(gt=-1, lt=0.5)]
-    rho: PosFloat
+@dataclass(frozen=True, kw_only=True)
+class SolidSimulationSpec(Options):
+    """The ``[simulation]`` table of a solid case."""
+
+    physics: Literal["solid"] = option("solid", "the kind of case")
+    dim: Literal[2, 3] = option(doc="2 or 3 dimensions")
+    dx: float = option(doc="lattice spacing", unit="m", range=Range(*DX_RANGE))
+    plane: Literal["strain", "stress"] = option("strain", "2-D: plane strain or plane stress")
+    thickness: float = option(1.0, "2-D: the depth forces are per", unit="m", range=POSITIVE)
+    mode: Literal["static", "dynamic"] = option(
+        "dynamic", "'dynamic' (velocity Verlet) or 'static' (dynamic relaxation to equilibrium)"
+    )
+    end_time: float | None = option(None, "dynamic: time to run to", unit="s", range=POSITIVE)
+    steps: int | None = option(None, "dynamic: steps to run", range=Range(1, None))
+    dt: float | None = option(
+        None, "a fixed time step (none: safety x the stable step)", unit="s", range=POSITIVE
+    )
+    safety: float = option(
+        DEFAULT_SAFETY,
+        "Courant number of the stable step, dt = safety dx / c_P",
+        range=Range(0.0, MAX_COURANT, low_open=True),
+    )
+    tol: float = option(
+        1e-8, "static: residual force / load to stop at", range=Range(0, 1, True, True)
+    )
+    max_iter: int = option(200_000, "static: most relaxation iterations", range=Range(1, None))
+
+    def check(self) -> None:
+        # a run needs one of them (checked when it starts); a model can be built without
+        if self.end_time is not None and self.steps is not None:
+            raise InputError(
+                f"{self.table}.end_time",
+                (self.end_time, self.steps),
+                "end_time [s] or steps, not both",
+            )
 
 
-# -- shapes -------------------------------------------------------------------------------
-class BoxShape(_Strict):
-    type: Literal["box"]
-    lower: Vec | None = None
-    upper: Vec | None = None
-    counts: list[Annotated[int, Field(ge=1)]] | None = None
-    origin: Vec | None = None
+@dataclass(frozen=True, kw_only=True)
+class BodySpec(Options):
+    """A ``[[bodies]]`` table: a body of particles cut from a shape."""
+
+    name: str = option(doc="the body's name")
+    material: str = option(doc="the name of a [materials.NAME] table")
+    shape: ShapeSpec = option(doc="the shape the particles fill (a table with a type)")
 
 
-class DiskShape(_Strict):
-    type: Literal["disk", "sphere"]
-    centre: Vec
-    radius: PosFloat
+# -- conditions: one table per type -----------------------------------------------------------
+Component = float | Literal["free"]
 
 
-class AnnulusShape(_Strict):
-    type: Literal["annulus"]
-    centre: Vec
-    inner: Annotated[float, Field(ge=0, allow_inf_nan=False)]
-    outer: PosFloat
+@dataclass(frozen=True, kw_only=True)
+class FixedCondition(Options):
+    """Every displacement component held at zero."""
+
+    type: Literal["fixed"] = option(doc="clamped")
+    region: str = option(doc="the region it acts on")
 
 
-class CylinderShape(_Strict):
-    type: Literal["cylinder"]
-    base: Vec
-    axis: Literal[0, 1, 2]
-    radius: PosFloat
-    length: PosFloat
+@dataclass(frozen=True, kw_only=True)
+class RollerCondition(Options):
+    """The displacement along one axis prescribed, the others free."""
+
+    type: Literal["roller"] = option(doc="a roller")
+    region: str = option(doc="the region it acts on")
+    axis: Literal[0, 1, 2] = option(doc="the prescribed axis")
+    value: float = option(0.0, "the displacement along axis", unit="m")
+    ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
+                              range=NON_NEGATIVE)  # fmt: skip
 
 
-class PolygonShape(_Strict):
-    type: Literal["polygon"]
-    vertices: list[Vec] = Field(min_length=3)
+@dataclass(frozen=True, kw_only=True)
+class DisplacementCondition(Options):
+    """Displacement components prescribed, each a number or "free"."""
+
+    type: Literal["displacement"] = option(doc="prescribed displacement")
+    region: str = option(doc="the region it acts on")
+    value: list[Component] = option(doc="per component: a displacement or 'free'", unit="m")
+    ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
+                              range=NON_NEGATIVE)  # fmt: skip
 
 
-class PointsShape(_Strict):
-    type: Literal["points"]
-    file: str  # CSV with one particle per row: x, y[, z] in m; relative to the case file
+@dataclass(frozen=True, kw_only=True)
+class AffineCondition(Options):
+    """u = gradient (X - origin): an affine displacement of the region."""
+
+    type: Literal["affine_displacement"] = option(doc="an affine displacement")
+    region: str = option(doc="the region it acts on")
+    gradient: list[Vec] = option(doc="the displacement gradient du_i/dX_j, dim x dim")
+    origin: Vec | None = option(None, "the point that does not move (default 0)", unit="m")
+    components: list[Literal[0, 1, 2]] | None = option(
+        None, "the components prescribed (default all)"
+    )
+    ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
+                              range=NON_NEGATIVE)  # fmt: skip
 
 
-class UnionShape(_Strict):
-    type: Literal["union"]
-    parts: list[Shape] = Field(min_length=1)
+@dataclass(frozen=True, kw_only=True)
+class VelocityCondition(Options):
+    """Velocity components prescribed, each a number or "free"."""
+
+    type: Literal["velocity"] = option(doc="prescribed velocity")
+    region: str = option(doc="the region it acts on")
+    value: list[Component] = option(doc="per component: a velocity or 'free'", unit="m/s")
 
 
-class DifferenceShape(_Strict):
-    type: Literal["difference"]
-    base: Shape
-    minus: list[Shape] = Field(min_length=1)
+@dataclass(frozen=True, kw_only=True)
+class TractionCondition(Options):
+    """A surface traction: force t a_i per particle, a_i its face area (or total_area shared)."""
+
+    type: Literal["traction"] = option(doc="a traction")
+    region: str = option(doc="the region it acts on")
+    traction: Vec = option(doc="the traction vector", unit="Pa")
+    total_area: float | None = option(
+        None, "area shared equally by the particles (default dx^(dim-1) each)", unit="m^2",
+        range=POSITIVE,
+    )  # fmt: skip
 
 
-Shape = Annotated[
-    BoxShape
-    | DiskShape
-    | AnnulusShape
-    | CylinderShape
-    | PolygonShape
-    | PointsShape
-    | UnionShape
-    | DifferenceShape,
-    Field(discriminator="type"),
-]
-UnionShape.model_rebuild()
-DifferenceShape.model_rebuild()
+@dataclass(frozen=True, kw_only=True)
+class PressureCondition(Options):
+    """A pressure along the inward normal of the region's surface particles."""
+
+    type: Literal["pressure"] = option(doc="a pressure")
+    region: str = option(doc="the region it acts on")
+    pressure: float = option(doc="the pressure", unit="Pa")
+    normal: Vec | None = option(
+        None, "the outward normal of a flat face (default each particle's own estimate)"
+    )
+    total_area: float | None = option(
+        None, "area shared equally by the particles (default dx^(dim-1) each)", unit="m^2",
+        range=POSITIVE,
+    )  # fmt: skip
 
 
-class BodySpec(_Strict):
-    name: str
-    material: str
-    shape: Shape
+@dataclass(frozen=True, kw_only=True)
+class BodyForceCondition(Options):
+    """A body force per unit mass on a body (or on all bodies)."""
+
+    type: Literal["body_force"] = option(doc="a body force")
+    acceleration: Vec = option(doc="the acceleration", unit="m/s^2")
+    body: str | None = option(None, "only this body (default all)")
 
 
-# -- regions and conditions ---------------------------------------------------------------
-class RegionSpec(_Strict):
-    name: str
-    type: Literal["face", "box", "slab", "all"]
-    body: str | None = None
-    axis: Literal[0, 1, 2] | None = None
-    side: Literal["min", "max"] | None = None
-    depth: Annotated[int, Field(ge=1)] = 1
-    lower: Vec | None = None
-    upper: Vec | None = None
-    lo: Finite | None = None
-    hi: Finite | None = None
-    invert: bool = False  # select the complement (within ``body`` if given)
+ConditionSpec = (
+    FixedCondition
+    | RollerCondition
+    | DisplacementCondition
+    | AffineCondition
+    | VelocityCondition
+    | TractionCondition
+    | PressureCondition
+    | BodyForceCondition
+)
+CONDITION_TABLES = (
+    FixedCondition, RollerCondition, DisplacementCondition, AffineCondition, VelocityCondition,
+    TractionCondition, PressureCondition, BodyForceCondition,
+)  # fmt: skip
 
 
-Component = Finite | Literal["free"]
+@dataclass(frozen=True, kw_only=True)
+class SolidOutputSpec(OutputSpec):
+    """The ``[output]`` table of a solid case."""
+
+    reactions: list[str] = option(
+        factory=list, doc="regions whose reaction force [N] series.csv records"
+    )
+    probes: list[ProbeSpec] = option(
+        factory=list, doc="particles whose displacement [m] series.csv records"
+    )
 
 
-class ConditionSpec(_Strict):
-    type: Literal[
-        "fixed",
-        "roller",
-        "displacement",
-        "affine_displacement",
-        "velocity",
-        "traction",
-        "pressure",
-        "body_force",
-    ]
-    region: str | None = None
-    value: list[Component] | Finite | None = None
-    axis: Literal[0, 1, 2] | None = None
-    gradient: list[Vec] | None = None
-    origin: Vec | None = None
-    components: list[Literal[0, 1, 2]] | None = None
-    ramp_time: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
-    traction: Vec | None = None
-    pressure: Finite | None = None
-    normal: Vec | None = None
-    total_area: PosFloat | None = None
-    acceleration: Vec | None = None
-    body: str | None = None
+@dataclass(frozen=True, kw_only=True)
+class SolidCaseSpec(Options):
+    """A solid case file."""
+
+    simulation: SolidSimulationSpec = option(doc="the run")
+    materials: dict[str, ElasticSolid] = option(doc="[materials.NAME] tables")
+    bodies: list[BodySpec] = option(doc="[[bodies]] tables")
+    solid: SolidOptions = option(factory=SolidOptions, doc="the solid method")
+    rigid_bodies: list[RigidBodySpec] = option(factory=list, doc="[[rigid_bodies]] tables")
+    regions: list[RegionSpec] = option(factory=list, doc="[[regions]] tables")
+    conditions: list[ConditionSpec] = option(factory=list, doc="[[conditions]] tables")
+    output: SolidOutputSpec = option(factory=SolidOutputSpec, doc="what the run writes")
+
+    def check(self) -> None:
+        if not self.materials:
+            raise InputError(f"{self.table}.materials", {}, "at least one material")
+        if not self.bodies:
+            raise InputError(f"{self.table}.bodies", [], "at least one body")
 
 
-class ProbeSpec(_Strict):
-    name: str
-    point: Vec  # the particle nearest to this reference point [m] is followed
+def read_material(value: Any, path: str) -> ElasticSolid:
+    """A ``[materials.NAME]`` table: its ``kind`` picks the law, NAME is the material's name."""
+    if not isinstance(value, dict):
+        raise InputError(path, value, "a table of material constants")
+    table = dict(value)
+    kind = table.pop("kind", "elastic")
+    if kind not in MATERIAL_KINDS:
+        raise InputError(f"{path}.kind", kind, f"one of {', '.join(map(repr, MATERIAL_KINDS))}")
+    if "name" in table:
+        raise InputError(f"{path}.name", table["name"], "no name key: the table's NAME is its name")
+    return from_table(MATERIAL_KINDS[kind], {**table, "name": path.rsplit(".", 1)[1]}, path)
 
 
-class OutputSpec(_Strict):
-    every: Annotated[int, Field(ge=0)] = 0  # steps between VTK frames (0: the final state only)
-    vtk: bool = True
-    checkpoint_every: Annotated[int, Field(ge=0)] = 0
-    reactions: list[str] = []
-    probes: list[ProbeSpec] = []
-
-
-class CaseSpec(_Strict):
-    simulation: SimulationSpec
-    solid: SolidSpec = SolidSpec()
-    materials: dict[str, ElasticSpec]
-    bodies: list[BodySpec] = Field(min_length=1)
-    rigid_bodies: list[case_rigid.RigidBodySpec] = []  # lagfsi.case_rigid
-    regions: list[RegionSpec] = []
-    conditions: list[ConditionSpec] = []
-    output: OutputSpec = OutputSpec()
-
-    @field_validator("materials")
-    @classmethod
-    def _some_material(cls, v: dict) -> dict:
-        if not v:
-            raise ValueError("at least one material")
-        return v
-
-
-# -- loading ------------------------------------------------------------------------------
-def _loc(loc: tuple) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif part in (
-            "box",
-            "disk",
-            "sphere",
-            "annulus",
-            "cylinder",
-            "polygon",
-            "points",
-            "union",
-            "difference",
-        ) and out.endswith("shape"):
-            continue  # the discriminator tag pydantic adds to the path
-        else:
-            out += ("." if out else "") + str(part)
-    return out
-
-
-def _input_error(exc: ValidationError, prefix: str = "case") -> InputError:
-    errors = exc.errors()
-    err = errors[0]
-    more = f" ({len(errors) - 1} more problem(s) after this one)" if len(errors) > 1 else ""
-    field = f"{prefix}.{_loc(err['loc'])}" if err["loc"] else prefix
-    value = err.get("input")
-    if err["type"] == "extra_forbidden":
-        return InputError(
-            field, value, "no such key here (check the spelling; see lagfsi/case.py)" + more
-        )
-    if err["type"] == "missing":
-        return InputError(field, None, "a value: this key is required" + more)
-    msg = err["msg"].removeprefix("Input should be ").removeprefix("Value error, ")
-    return InputError(field, value, msg + more)
-
-
-class Case:
-    """A checked case: ``spec`` (the schema object) and ``folder`` (for relative paths)."""
-
-    def __init__(
-        self, spec: CaseSpec, folder: pathlib.Path, text: str = "", name: str = "case"
-    ) -> None:
-        self.spec = spec
-        self.folder = folder
-        self.text = text
-        self.name = name
+class SolidCase(Case):
+    """A checked solid case: :meth:`build` makes the Model, :meth:`simulation` its run."""
 
     physics = "solid"
+    SPEC = SolidCaseSpec
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any], folder: str | pathlib.Path = ".") -> Case:
-        sim = data.get("simulation") if isinstance(data, dict) else None
-        if cls is Case and isinstance(sim, dict) and sim.get("physics") == "fluid":
-            from .fluid import FluidCase
+    def converters(cls, data: dict, folder: pathlib.Path) -> dict[type, Callable]:
+        return {ElasticSolid: read_material}
 
-            return FluidCase.from_dict(data, folder)
-        if cls is Case and isinstance(sim, dict) and sim.get("physics") == "fsi":
-            from .fsi import FSICase
-
-            return FSICase.from_dict(data, folder)
-        try:
-            spec = CaseSpec.model_validate(data)
-        except ValidationError as exc:
-            raise _input_error(exc) from None
-        return cls(spec, pathlib.Path(folder))
-
-    @classmethod
-    def load(cls, path: str | pathlib.Path) -> Case:
-        p = pathlib.Path(path)
-        try:
-            text = p.read_text()
-        except OSError as exc:
-            raise InputError(
-                "case file", str(p), f"a readable TOML file ({exc.strerror})"
-            ) from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError("case file", str(p), f"valid TOML ({exc})") from None
-        case = cls.from_dict(data, p.parent)
-        case.text = text
-        case.name = str(p)
-        return case
-
-    # -- building ---------------------------------------------------------------------------
     def builder(self) -> ModelBuilder:
-        s = self.spec.simulation
+        """The ModelBuilder with the case's bodies, regions, conditions and rigid bodies."""
+        spec = self.spec
+        s = spec.simulation
         b = ModelBuilder(s.dim, s.dx, plane=s.plane, thickness=s.thickness)
-        mats = {
-            n: ElasticSolid(E=m.E, nu=m.nu, rho=m.rho, name=n)
-            for n, m in self.spec.materials.items()
-        }
-        for k, body in enumerate(self.spec.bodies):
-            if body.material not in mats:
+        for k, body in enumerate(spec.bodies):
+            if body.material not in spec.materials:
                 raise InputError(
-                    f"case.bodies[{k}].material", body.material, f"one of {sorted(mats)}"
+                    f"case.bodies[{k}].material", body.material, f"one of {sorted(spec.materials)}"
                 )
             field = f"case.bodies[{k}].shape"
+            mat = spec.materials[body.material]
             if isinstance(body.shape, PointsShape):
-                b.add_points(body.name, self._points(body.shape, field, s.dim), mats[body.material])
+                b.add_points(body.name, read_points(body.shape, field, s.dim, self.folder), mat)
             else:
-                b.add_body(
-                    body.name, self._shape(body.shape, field, s.dim, s.dx), mats[body.material]
-                )
-        regions = {r.name: self._region(r, k, s.dim, s.dx) for k, r in enumerate(self.spec.regions)}
-        for name in self.spec.output.reactions:
+                b.add_body(body.name, build_shape(body.shape, field, s.dim, s.dx), mat)
+        regions = {
+            r.name: build_region(r, f"case.regions[{k}]", s.dim, s.dx)
+            for k, r in enumerate(spec.regions)
+        }
+        for name in spec.output.reactions:
             if name not in regions:
                 raise InputError(
                     "case.output.reactions", name, f"one of the regions {sorted(regions)}"
                 )
         for r in regions.values():
             b.add_region(r)
-        for k, c in enumerate(self.spec.conditions):
-            b.add(self._condition(c, k, regions, s.dim))
-        case_rigid.add_rigid_bodies(b, self.spec.rigid_bodies)
+        for k, c in enumerate(spec.conditions):
+            b.add(_condition(c, f"case.conditions[{k}]", regions, s.dim))
+        add_rigid_bodies(b, spec.rigid_bodies)
         return b
 
     def build(self) -> Model:
         """The Model this case describes."""
-        return self.builder().build(SolidOptions(**self.spec.solid.model_dump()))
+        return self.builder().build(self.spec.solid)
 
-    def _points(self, shape: PointsShape, field: str, dim: int) -> np.ndarray:
-        path = self.folder / shape.file
-        try:
-            pts = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
-        except (OSError, ValueError) as exc:
-            raise InputError(
-                f"{field}.file", shape.file, f"a CSV file of x, y[, z] rows in m ({exc})"
-            ) from None
-        if pts.shape[1] != dim:
-            raise InputError(
-                f"{field}.file", shape.file, f"{dim} columns (x, y{', z' if dim == 3 else ''})"
-            )
-        return pts
+    def simulation(self, log: Callable[[str], None] | None = None) -> Simulation:
+        """The model and its Simulation with the case's time step."""
+        s = self.spec.simulation
+        return Simulation(self.build(), dt=s.dt, safety=s.safety, log=log)
 
-    def _shape(self, shape, field: str, dim: int, dx: float):
-        def vec(name, v):
-            if v is None or len(v) != dim:
-                raise InputError(f"{field}.{name}", v, f"{dim} coordinates in m")
-            return tuple(v)
 
-        if isinstance(shape, BoxShape):
-            if shape.counts is not None:
-                if shape.lower is not None or shape.upper is not None:
-                    raise InputError(
-                        f"{field}",
-                        "counts with lower/upper",
-                        "either counts (+ origin) or lower and upper",
-                    )
-                if len(shape.counts) != dim:
-                    raise InputError(f"{field}.counts", shape.counts, f"{dim} integers >= 1")
-                origin = vec("origin", shape.origin) if shape.origin is not None else None
-                return geo.Box.from_counts(shape.counts, dx, origin)
-            return geo.Box(vec("lower", shape.lower), vec("upper", shape.upper))
-        if isinstance(shape, DiskShape):
-            return geo.Disk(vec("centre", shape.centre), shape.radius)
-        if isinstance(shape, AnnulusShape):
-            if shape.inner >= shape.outer:
-                raise InputError(
-                    f"{field}.inner", shape.inner, f"a radius below outer = {shape.outer}"
-                )
-            return geo.Annulus(vec("centre", shape.centre), shape.inner, shape.outer)
-        if isinstance(shape, CylinderShape):
-            if dim != 3:
-                raise InputError(
-                    f"{field}.type", "cylinder", "a 3-D shape only in a 3-D case (use disk in 2-D)"
-                )
-            return geo.Cylinder(vec("base", shape.base), shape.axis, shape.radius, shape.length)
-        if isinstance(shape, PolygonShape):
-            if dim != 2:
-                raise InputError(f"{field}.type", "polygon", "a 2-D shape only in a 2-D case")
-            for k, v in enumerate(shape.vertices):
-                vec(f"vertices[{k}]", v)
-            return geo.Polygon([tuple(v) for v in shape.vertices])
-        if isinstance(shape, UnionShape):
-            return geo.Union(
-                [self._shape(p, f"{field}.parts[{k}]", dim, dx) for k, p in enumerate(shape.parts)]
-            )
-        return geo.Difference(
-            self._shape(shape.base, f"{field}.base", dim, dx),
-            [self._shape(p, f"{field}.minus[{k}]", dim, dx) for k, p in enumerate(shape.minus)],
+def _condition(c: Any, field: str, regions: dict, dim: int):
+    """The boundary condition (:mod:`lagfsi.solid.conditions`) a condition table describes."""
+    if isinstance(c, BodyForceCondition):
+        return BodyForce(vector(f"{field}.acceleration", c.acceleration, dim, "numbers"), c.body)
+    if c.region not in regions:
+        raise InputError(f"{field}.region", c.region, f"one of the regions {sorted(regions)}")
+    region = regions[c.region]
+    if isinstance(c, FixedCondition):
+        return fixed(region, dim)
+    if isinstance(c, RollerCondition):
+        if c.axis >= dim:
+            raise InputError(f"{field}.axis", c.axis, f"the prescribed axis, 0..{dim - 1}")
+        return roller(region, c.axis, dim, c.value, c.ramp_time)
+    if isinstance(c, (DisplacementCondition, VelocityCondition)):
+        if len(c.value) != dim:
+            raise InputError(f"{field}.value", c.value, f"a list of {dim} numbers (or 'free')")
+        comps = tuple(None if v == "free" else float(v) for v in c.value)
+        if isinstance(c, VelocityCondition):
+            return Velocity(region, comps)
+        return Displacement(region, comps, ramp_time=c.ramp_time)
+    if isinstance(c, AffineCondition):
+        grad = np.asarray(c.gradient, float)
+        if grad.shape != (dim, dim):
+            raise InputError(f"{field}.gradient", c.gradient, f"a {dim} x {dim} matrix (du_i/dX_j)")
+        origin = np.asarray(c.origin if c.origin is not None else [0.0] * dim, float)
+        if origin.shape != (dim,):
+            raise InputError(f"{field}.origin", c.origin, f"{dim} coordinates in m")
+        return Displacement(
+            region,
+            lambda X, g=grad, o=origin: (X - o) @ g.T,
+            components=c.components,
+            ramp_time=c.ramp_time,
         )
-
-    def _region(self, r: RegionSpec, k: int, dim: int, dx: float) -> geo.Region:
-        region = self._plain_region(r, k, dim, dx)
-        if not r.invert:
-            return region
-        return geo.Region(r.name, lambda X, p=region.predicate: ~np.asarray(p(X), bool), r.body)
-
-    def _plain_region(self, r: RegionSpec, k: int, dim: int, dx: float) -> geo.Region:
-        field = f"case.regions[{k}]"
-
-        def need(name):
-            v = getattr(r, name)
-            if v is None:
-                raise InputError(
-                    f"{field}.{name}", None, f"a value for a region of type {r.type!r}"
-                )
-            return v
-
-        if r.type == "face":
-            return geo.face_region(r.name, need("axis"), need("side"), r.depth, dx, r.body)
-        if r.type == "box":
-            lo, hi = need("lower"), need("upper")
-            if len(lo) != dim or len(hi) != dim:
-                raise InputError(f"{field}.lower/upper", (lo, hi), f"{dim} coordinates each, in m")
-            return geo.box_region(r.name, lo, hi, r.body)
-        if r.type == "slab":
-            return geo.slab_region(r.name, need("axis"), need("lo"), need("hi"), r.body)
-        return geo.all_region(r.name, r.body)
-
-    def _condition(self, c: ConditionSpec, k: int, regions: dict, dim: int):
-        field = f"case.conditions[{k}]"
-
-        def region():
-            if c.region is None:
-                raise InputError(
-                    f"{field}.region", None, f"the name of a region for a {c.type!r} condition"
-                )
-            if c.region not in regions:
-                raise InputError(
-                    f"{field}.region", c.region, f"one of the regions {sorted(regions)}"
-                )
-            return regions[c.region]
-
-        def vector(name, length=dim):
-            v = getattr(c, name)
-            if v is None or isinstance(v, (int, float)) or len(v) != length:
-                raise InputError(f"{field}.{name}", v, f"a list of {length} numbers")
-            return v
-
-        if c.type == "fixed":
-            return bcs.fixed(region(), dim)
-        if c.type == "roller":
-            if c.axis is None or c.axis >= dim:
-                raise InputError(f"{field}.axis", c.axis, f"the prescribed axis, 0..{dim - 1}")
-            value = 0.0 if c.value is None else c.value
-            if not isinstance(value, (int, float)):
-                raise InputError(
-                    f"{field}.value", value, "one number: the displacement along axis, in m"
-                )
-            return bcs.roller(region(), c.axis, dim, float(value), c.ramp_time)
-        if c.type in ("displacement", "velocity"):
-            vals = vector("value")
-            comps = tuple(None if v == "free" else float(v) for v in vals)
-            if c.type == "velocity":
-                return bcs.Velocity(region(), comps)
-            return bcs.Displacement(region(), comps, ramp_time=c.ramp_time)
-        if c.type == "affine_displacement":
-            grad = np.asarray(vector("gradient"), float)
-            if grad.shape != (dim, dim):
-                raise InputError(
-                    f"{field}.gradient", c.gradient, f"a {dim} x {dim} matrix (du_i/dX_j)"
-                )
-            origin = np.asarray(c.origin if c.origin is not None else [0.0] * dim, float)
-            if origin.shape != (dim,):
-                raise InputError(f"{field}.origin", c.origin, f"{dim} coordinates in m")
-            return bcs.Displacement(
-                region(),
-                lambda X, g=grad, o=origin: (X - o) @ g.T,
-                components=c.components,
-                ramp_time=c.ramp_time,
-            )
-        if c.type == "traction":
-            return bcs.Traction(region(), vector("traction"), c.total_area)
-        if c.type == "pressure":
-            if c.pressure is None:
-                raise InputError(f"{field}.pressure", None, "a pressure in Pa")
-            normal = vector("normal") if c.normal is not None else None
-            return bcs.Pressure(region(), c.pressure, c.total_area, normal)
-        return bcs.BodyForce(vector("acceleration"), c.body)
-
-
-CASES_DIR = pathlib.Path(__file__).resolve().parents[1] / "validation" / "cases"
-
-
-def builtin_case_dict(name: str) -> dict[str, Any]:
-    """The parsed TOML of a built-in case file ``cases/NAME.toml`` (for the validation code)."""
-    path = CASES_DIR / f"{name}.toml"
-    if not path.is_file():
-        raise InputError(
-            "built-in case", name, f"a case file in {CASES_DIR} (run from a source checkout)"
-        )
-    return tomllib.loads(path.read_text())
+    if isinstance(c, TractionCondition):
+        t = vector(f"{field}.traction", c.traction, dim, "numbers (Pa)")
+        return Traction(region, t, c.total_area)
+    normal = None if c.normal is None else vector(f"{field}.normal", c.normal, dim, "numbers")
+    return Pressure(region, c.pressure, c.total_area, normal)

@@ -1,5 +1,6 @@
 """Shared by every physics: smoothing kernels, neighbour search, pair geometry, shapes and
-regions. Imports nothing of solid/, fluid/ or fsi/."""
+regions, and the declaration of options (:mod:`lagfsi.core.options`). Imports nothing of
+solid/, fluid/ or fsi/."""
 
 from .geometry import (
     Annulus,
@@ -9,6 +10,7 @@ from .geometry import (
     Disk,
     Polygon,
     Region,
+    Shape,
     Union,
     all_region,
     box_region,
@@ -20,6 +22,7 @@ from .kernels import (
     CUBIC_SPLINE,
     KERNELS,
     WENDLAND_C2,
+    KernelName,
     kernel_dwdr,
     kernel_grad_factor,
     kernel_sigma,
@@ -36,14 +39,27 @@ from .neighbors import (
     neighbor_csr,
     neighbor_csr_periodic,
 )
+from .options import (
+    NON_NEGATIVE,
+    POSITIVE,
+    Options,
+    Range,
+    convert,
+    describe_fields,
+    from_table,
+    option,
+)
 from .pairs import periods, row_point, separation
+from .stepping import Stepper
 
 __all__ = [
-    "Annulus", "Box", "Cylinder", "Difference", "Disk", "Polygon", "Region", "Union",
+    "Annulus", "Box", "Cylinder", "Difference", "Disk", "Polygon", "Region", "Shape", "Union",
     "all_region", "box_region", "face_region", "fill", "slab_region",
     "CUBIC_SPLINE", "KERNELS", "WENDLAND_C2", "kernel_dwdr", "kernel_grad_factor",
     "kernel_sigma", "kernel_value", "kernel_w", "kernel_w_many",
     "MAX_BLOCKS", "brute_force_csr", "brute_force_csr_periodic", "max_move2", "minimum_image",
     "neighbor_csr", "neighbor_csr_periodic",
+    "NON_NEGATIVE", "POSITIVE", "Options", "Range", "convert", "describe_fields", "from_table",
+    "option", "Stepper", "KernelName",
     "periods", "row_point", "separation",
 ]  # fmt: skip

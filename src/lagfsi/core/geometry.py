@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -18,6 +19,19 @@ from ..errors import InputError, check_positive
 Array = np.ndarray
 #: The largest lattice a body may be cut from (2e8 cells: 4.8 GB of 3-D float64 coordinates).
 MAX_LATTICE_CELLS = 2e8
+
+
+@runtime_checkable
+class Shape(Protocol):
+    """What a shape answers (module docstring): a region of space in m."""
+
+    def bounds(self) -> tuple[Array, Array]:
+        """(lower, upper) corners (dim,) [m] of a box that holds the shape."""
+        ...
+
+    def contains(self, points: Array) -> Array:
+        """(N,) bool: which of the points (N, dim) [m] are inside."""
+        ...
 
 
 @dataclass(frozen=True)

@@ -12,13 +12,17 @@ Both integrate to one over their support (tested).
 from __future__ import annotations
 
 import math
+import typing
+from typing import Literal
 
 import numba as nb
 import numpy as np
 
 CUBIC_SPLINE = 0
 WENDLAND_C2 = 1
-KERNELS = {"cubic_spline": CUBIC_SPLINE, "wendland_c2": WENDLAND_C2}
+#: The kernels by name, as options take them.
+KernelName = Literal["cubic_spline", "wendland_c2"]
+KERNELS = dict(zip(typing.get_args(KernelName), (CUBIC_SPLINE, WENDLAND_C2), strict=True))
 
 
 @nb.njit(cache=True, inline="always")

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numba as nb
 import numpy as np
 
-from ..errors import InputError, as_number, check_positive
+from ..core import NON_NEGATIVE, POSITIVE, Options, option
+from ..errors import InputError
 
 Array = np.ndarray
 
@@ -25,52 +27,44 @@ EOS_KINDS = {"linear": 0, "tait": 1}
 
 
 @dataclass(frozen=True)
-class Fluid:
-    """A weakly-compressible liquid.
+class Fluid(Options):
+    """A weakly-compressible liquid: the ``[liquid]`` table of a case file. Give the bulk
+    modulus K or the sound speed c0 (K = rho0 c0^2), not both; the other is derived."""
 
-    Attributes:
-        rho0: reference density [kg/m^3].
-        K: bulk modulus at rho0 [Pa]; give K or ``c0`` (K = rho0 c0^2), not both.
-        c0: sound speed at rho0 [m/s]; an artificial value (>= 10 x the fastest flow speed) keeps
-            the time step large while the density varies by ~1 % (Monaghan 1994).
-        nu: kinematic viscosity [m^2/s] for the laminar (Morris) term; water 1e-6.
-        eos: "linear" (default) or "tait".
-        gamma: Tait exponent (7 for water).
-        p_background: background pressure p_b [Pa], the EOS pressure at rho0.
-    """
+    rho0: float = option(1000.0, "reference density", unit="kg/m^3", range=POSITIVE)
+    K: float | None = option(None, "bulk modulus at rho0 (or give c0)", unit="Pa", range=POSITIVE)
+    c0: float | None = option(
+        None,
+        "sound speed at rho0 (or give K); an artificial value >= 10 x the fastest flow speed "
+        "keeps the step large while the density varies by ~1 % (Monaghan 1994)",
+        unit="m/s",
+        range=POSITIVE,
+    )
+    nu: float = option(
+        0.0, "kinematic viscosity of the laminar (Morris) term; water 1e-6", unit="m^2/s",
+        range=NON_NEGATIVE,
+    )  # fmt: skip
+    eos: Literal["linear", "tait"] = option(
+        "linear", "equation of state: 'linear' or 'tait' (module docstring)"
+    )
+    gamma: float = option(7.0, "Tait exponent (7 for water)", range=POSITIVE)
+    p_background: float = option(
+        0.0, "background pressure p_b, the EOS pressure at rho0", unit="Pa"
+    )
+    name: str = option("fluid", "a label used in output")
 
-    rho0: float = 1000.0
-    K: float | None = None
-    c0: float | None = None
-    nu: float = 0.0
-    eos: str = "linear"
-    gamma: float = 7.0
-    p_background: float = 0.0
-    name: str = "fluid"
+    def default_table(self) -> str:
+        return f"fluid[{self.name}]"
 
-    def __post_init__(self) -> None:
-        f = f"fluid[{self.name}]"
-        object.__setattr__(self, "rho0", check_positive(f"{f}.rho0", self.rho0))
+    def check(self) -> None:
         if (self.K is None) == (self.c0 is None):
-            raise InputError(f"{f}.K/c0", (self.K, self.c0), "exactly one of K [Pa] or c0 [m/s]")
+            raise InputError(
+                f"{self.table}.K/c0", (self.K, self.c0), "exactly one of K [Pa] or c0 [m/s]"
+            )
         if self.K is not None:
-            object.__setattr__(self, "K", check_positive(f"{f}.K", self.K))
             object.__setattr__(self, "c0", math.sqrt(self.K / self.rho0))
         else:
-            c0 = check_positive(f"{f}.c0", self.c0)
-            object.__setattr__(self, "c0", c0)
-            object.__setattr__(self, "K", self.rho0 * c0 * c0)
-        nu = as_number(f"{f}.nu", self.nu, "a finite number >= 0 (m^2/s)")
-        if not (math.isfinite(nu) and nu >= 0.0):
-            raise InputError(f"{f}.nu", self.nu, "a finite number >= 0 (m^2/s)")
-        object.__setattr__(self, "nu", nu)
-        if self.eos not in EOS_KINDS:
-            raise InputError(f"{f}.eos", self.eos, f"one of {list(EOS_KINDS)}")
-        object.__setattr__(self, "gamma", check_positive(f"{f}.gamma", self.gamma))
-        pb = as_number(f"{f}.p_background", self.p_background, "a finite pressure [Pa]")
-        if not math.isfinite(pb):
-            raise InputError(f"{f}.p_background", pb, "a finite pressure [Pa]")
-        object.__setattr__(self, "p_background", pb)
+            object.__setattr__(self, "K", self.rho0 * self.c0 * self.c0)
 
     def with_sound_speed(self, c0: float) -> Fluid:
         """The same liquid with an artificial sound speed ``c0`` [m/s] (K = rho0 c0^2)."""

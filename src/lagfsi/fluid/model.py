@@ -18,8 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.geometry import Box, fill
-from ..core.neighbors import neighbor_csr, neighbor_csr_periodic
+from ..core import Box, fill, neighbor_csr, neighbor_csr_periodic
 from ..errors import InputError, check_positive
 from .liquid import Fluid
 from .options import FluidOptions

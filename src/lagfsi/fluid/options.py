@@ -1,102 +1,97 @@
-"""The choices of the WCSPH method (:class:`FluidOptions`); equations in :mod:`lagfsi.fluid.sph`."""
+"""The choices of the WCSPH method, :class:`FluidOptions` (the ``[fluid]`` table of a case file;
+the equations are in :mod:`lagfsi.fluid.sph`).
+
+Why the defaults:
+
+- ``h_dx = 1.5``: the Wendland C2 gradient's moment sum_j V_j x_ji (x) grad_i W_ij, which a
+  hydrostatic column needs to be the identity, is 1 - 2.6e-3 on the lattice at h = 1.5 dx but
+  1 - 2.6e-2 at 1.3 dx (a 2.6 % pressure error); the cubic spline gives 1 + 1.0e-2 at 1.3 dx.
+- ``wall_guard`` on: the extrapolated Adami wall pressure alone does not stop a particle that
+  sinks into a gap of the wall lattice (measured on the elastic gate's pool at the far end wall,
+  docs/validation.md §8); in a settled tank no particle comes that close, so the run is bit for
+  bit the same with it.
+- ``clamp_pressure`` off: density summation needs it at free surfaces (Hughes & Graham 2010,
+  J. Hydraul. Res. 48:61), where the cut kernel under-counts rho and a negative pressure would
+  pull fluid into the walls; the continuity density does not.
+"""
 
 from __future__ import annotations
 
-import math
+import typing
 from dataclasses import dataclass
+from typing import Literal
 
-from ..core.kernels import KERNELS
-from ..errors import InputError, as_number, check_positive
+from ..core import KERNELS, NON_NEGATIVE, POSITIVE, KernelName, Options, Range, option
 
-DENSITY_KINDS = ("continuity", "summation")
-DIFFUSION_KINDS = ("antuono", "molteni")
-WALL_KINDS = ("adami", "lennard_jones")
-WALL_VISCOSITY = ("no_slip", "free_slip")
-VISCOSITY_KINDS = ("artificial", "laminar", "both")
+Density = Literal["continuity", "summation"]
+Diffusion = Literal["antuono", "molteni"]
+Viscosity = Literal["artificial", "laminar", "both"]
+Wall = Literal["adami", "lennard_jones"]
+WallViscosity = Literal["no_slip", "free_slip"]
+DENSITY_KINDS = typing.get_args(Density)
+DIFFUSION_KINDS = typing.get_args(Diffusion)
+VISCOSITY_KINDS = typing.get_args(Viscosity)
+WALL_KINDS = typing.get_args(Wall)
+WALL_VISCOSITY = typing.get_args(WallViscosity)
 
 
 @dataclass(frozen=True)
-class FluidOptions:
-    """Choices of the WCSPH method (see the module docstring for the equations).
+class FluidOptions(Options):
+    """Choices of the WCSPH method (module docstring; one declaration per option)."""
 
-    kernel: "wendland_c2" (default) or "cubic_spline" (the paper's eq. 4).
-    h_dx: smoothing length h / dx (support 2h). The default 1.5 keeps the Wendland C2 gradient
-        consistent on the particle lattice: its moment sum_j V_j x_ji (x) grad_i W_ij, which a
-        hydrostatic column needs to be the identity, is 1 - 2.6e-3 at h = 1.5 dx but 1 - 2.6e-2
-        at 1.3 dx (a 2.6 % pressure error); the cubic spline gives 1 + 1.0e-2 at 1.3 dx.
-    density: "continuity" (default) or "summation".
-    delta: delta-SPH coefficient (0 switches the density diffusion off); diffusion "antuono"
-        (default) or "molteni".
-    viscosity: "artificial" (Monaghan, coefficient ``alpha``), "laminar" (Morris, the fluid's
-        nu) or "both".
-    wall: "adami" (pressure extrapolated to wall particles, Adami, Hu & Adams 2012) or
-        "lennard_jones" (the paper's eq. 7, exponents 12 and 4; walls are not SPH particles).
-    wall_viscosity: "free_slip" (no viscous term with walls) or "no_slip" (Adami's extrapolated
-        wall velocity 2 v_w - v_hat in the viscous terms). Adami walls only.
-    lj_strength: D of eq. 7 [m^2/s^2] (default c0^2); lj_r0: its range r0 / dx (default 1).
-    wall_guard: with Adami walls, push a fluid particle off any fixed wall particle closer than
-        r_g = sqrt(dim) dx / 2 (:func:`lagfsi.walls.wall_guard_forces`): the last line of
-        defence against a particle sinking into the gaps of the wall lattice, which the
-        extrapolated wall pressure alone does not stop (measured: the elastic gate's pool
-        at the far end wall). In a settled tank no particle comes that close (the run is
-        bit-for-bit the same); in the dam break it catches the front's tip at the floor.
-        On by default.
-    clamp_pressure: evaluate the EOS at max(rho, rho0), so that no pressure falls below the
-        background (Hughes & Graham 2010, J. Hydraul. Res. 48:61): density summation needs it at
-        free surfaces, where the cut kernel under-counts rho and the negative pressure would
-        pull fluid into the walls. Off by default.
-    cfl: acoustic time-step factor, dt <= cfl h / (c + |v|max); viscous 0.125 h^2/nu and
-        force 0.25 sqrt(h/|a|max) (validation.md §9).
-    skin: Verlet-list skin / h; the list is rebuilt when a particle has moved skin/2.
-    """
+    TABLE = "fluid_options"
 
-    kernel: str = "wendland_c2"
-    h_dx: float = 1.5
-    density: str = "continuity"
-    delta: float = 0.1
-    diffusion: str = "antuono"
-    viscosity: str = "artificial"
-    alpha: float = 0.02
-    wall: str = "adami"
-    wall_viscosity: str = "free_slip"
-    lj_strength: float | None = None
-    lj_r0: float = 1.0
-    wall_guard: bool = True
-    clamp_pressure: bool = False
-    cfl: float = 0.25
-    skin: float = 0.25
-
-    def __post_init__(self) -> None:
-        choices = (
-            ("kernel", self.kernel, list(KERNELS)),
-            ("density", self.density, list(DENSITY_KINDS)),
-            ("diffusion", self.diffusion, list(DIFFUSION_KINDS)),
-            ("viscosity", self.viscosity, list(VISCOSITY_KINDS)),
-            ("wall", self.wall, list(WALL_KINDS)),
-            ("wall_viscosity", self.wall_viscosity, list(WALL_VISCOSITY)),
-        )
-        for name, value, allowed in choices:
-            if value not in allowed:
-                raise InputError(f"fluid_options.{name}", value, f"one of {allowed}")
-        h_dx = check_positive("fluid_options.h_dx", self.h_dx)
-        if not 0.9 <= h_dx <= 2.5:
-            raise InputError("fluid_options.h_dx", self.h_dx, "h/dx in [0.9, 2.5]")
-        for name in ("delta", "alpha"):
-            val = as_number(f"fluid_options.{name}", getattr(self, name), "a finite number >= 0")
-            if not (math.isfinite(val) and val >= 0):
-                raise InputError(f"fluid_options.{name}", val, "a finite number >= 0")
-        for name in ("wall_guard", "clamp_pressure"):
-            if not isinstance(getattr(self, name), bool):
-                raise InputError(f"fluid_options.{name}", getattr(self, name), "true or false")
-        if self.lj_strength is not None:
-            check_positive("fluid_options.lj_strength", self.lj_strength)
-        check_positive("fluid_options.lj_r0", self.lj_r0)
-        cfl = check_positive("fluid_options.cfl", self.cfl)
-        if cfl > 0.5:
-            raise InputError("fluid_options.cfl", cfl, "an acoustic Courant number in (0, 0.5]")
-        skin = as_number("fluid_options.skin", self.skin, "a number in [0, 1] (times h)")
-        if not 0.0 <= skin <= 1.0:
-            raise InputError("fluid_options.skin", skin, "a number in [0, 1] (times h)")
+    kernel: KernelName = option(
+        "wendland_c2", "smoothing kernel: 'wendland_c2' or 'cubic_spline' (the paper's eq. 4)"
+    )
+    h_dx: float = option(
+        1.5, "smoothing length h / dx (support 2h)", unit="dx", range=Range(0.9, 2.5)
+    )
+    density: Density = option("continuity", "density by the continuity equation or by summation")
+    delta: float = option(
+        0.1, "delta-SPH coefficient of the density diffusion (0: off)", range=NON_NEGATIVE
+    )
+    diffusion: Diffusion = option(
+        "antuono", "the density diffusion term: 'antuono' (renormalised) or 'molteni'"
+    )
+    viscosity: Viscosity = option(
+        "artificial",
+        "'artificial' (Monaghan, coefficient alpha), 'laminar' (Morris, the liquid's nu) or 'both'",
+    )
+    alpha: float = option(0.02, "Monaghan's artificial viscosity coefficient", range=NON_NEGATIVE)
+    wall: Wall = option(
+        "adami",
+        "'adami' (wall particles with the pressure extrapolated from the fluid; Adami, Hu & "
+        "Adams 2012) or 'lennard_jones' (the paper's eq. 7; walls are not SPH particles)",
+    )
+    wall_viscosity: WallViscosity = option(
+        "free_slip",
+        "Adami walls: 'free_slip' (no viscous term with walls) or 'no_slip' (the extrapolated "
+        "wall velocity 2 v_w - v_hat in the viscous terms)",
+    )
+    lj_strength: float | None = option(
+        None, "D of the Lennard-Jones wall (eq. 7); none: c0^2", unit="m^2/s^2", range=POSITIVE
+    )
+    lj_r0: float = option(1.0, "range r0 of the Lennard-Jones wall / dx", unit="dx", range=POSITIVE)
+    wall_guard: bool = option(
+        True,
+        "Adami walls: push a fluid particle off any fixed wall particle closer than "
+        "sqrt(dim) dx / 2 (lagfsi.fluid.walls.wall_guard_forces)",
+    )
+    clamp_pressure: bool = option(
+        False, "evaluate the EOS at max(rho, rho0): no pressure below the background"
+    )
+    cfl: float = option(
+        0.25,
+        "acoustic time-step factor, dt <= cfl h / (c + |v|max) (docs/validation.md §9)",
+        range=Range(0.0, 0.5, low_open=True),
+    )
+    skin: float = option(
+        0.25,
+        "Verlet-list skin / h; the list is rebuilt when a particle has moved skin/2",
+        unit="h",
+        range=Range(0.0, 1.0),
+    )
 
     @property
     def kernel_kind(self) -> int:

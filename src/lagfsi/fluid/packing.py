@@ -33,9 +33,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from ..core.kernels import KERNELS, kernel_grad_factor, kernel_sigma
-from ..core.neighbors import neighbor_csr
-from ..core.pairs import row_point
+from ..core import KERNELS, kernel_grad_factor, kernel_sigma, neighbor_csr, row_point
 from ..errors import InputError, check_positive
 
 Array = np.ndarray

@@ -10,6 +10,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..core import Stepper
 from ..errors import InputError, SimulationError
 from .model import FluidModel, FluidState
 from .step import (
@@ -25,8 +26,9 @@ from .step import (
 Array = np.ndarray
 
 
-class FluidSimulation:
-    """A fluid model and its evolving state.
+class FluidSimulation(Stepper):
+    """A fluid model and its evolving state; the run loop is
+    :class:`~lagfsi.core.stepping.Stepper` (``run(steps=... | t_end=..., damping=...)``).
 
     ``dt`` [s]: a fixed step (refused above the limits at the start); default adaptive, the
     minimum of the acoustic, viscous and force limits, re-evaluated every step.
@@ -74,6 +76,22 @@ class FluidSimulation:
         )
         self._good = self.state.snapshot()
 
+    # -- the run loop's hooks (lagfsi.core.stepping) ------------------------------------------
+    FIXED_STEP = False  # the adaptive step lands the last one on t_end
+
+    @property
+    def t(self) -> float:
+        return self.state.t
+
+    @property
+    def step(self) -> int:
+        return self.state.step
+
+    @property
+    def dt(self) -> float:
+        """The last step's size [s] (before the first: the first one's)."""
+        return self.state.dt or self.dt0
+
     def step_size(self) -> float:
         """The next step [s]: the fixed one, or the current minimum of the limits."""
         if self.fixed_dt is not None:
@@ -81,7 +99,7 @@ class FluidSimulation:
         dt = time_step_limits(self.model, self.state)["dt"]
         if dt < self.MIN_DT_RATIO * self.dt0:
             _, a2, ia, _ = _extremes(self.state.v, self.state.a, self.state.rho, self.model.n_fluid)
-            self._fail(
+            self.fail(
                 f"the time step collapsed to {dt:.3g} s (from {self.dt0:.3g} s) at t = "
                 f"{self.state.t:.6g} s: particle {int(self.state.ids[ia])} at "
                 f"{self.state.x[ia].tolist()} has |a| = {math.sqrt(a2):.3g} m/s^2; the run has "
@@ -89,63 +107,102 @@ class FluidSimulation:
             )
         return dt
 
-    def run(
-        self,
-        t_end: float | None = None,
-        steps: int | None = None,
-        damping: float = 0.0,
-        callback: Callable[[FluidSimulation], None] | None = None,
-        every: int = 1,
-    ) -> FluidState:
-        """Advance to time ``t_end`` [s] (the last step lands on it) or by ``steps`` steps;
-        ``damping`` [1/s] an artificial drag for settling; ``callback(sim)`` every ``every``."""
-        if (steps is None) == (t_end is None):
-            raise InputError("run", (t_end, steps), "exactly one of t_end or steps")
-        if steps is not None and (int(steps) != steps or steps < 0):
-            raise InputError("steps", steps, "a number of steps >= 0")
-        if t_end is not None and not (np.isfinite(t_end) and t_end >= self.state.t):
-            raise InputError("t_end", t_end, f"a time >= the current t = {self.state.t:g} s")
-        damping = float(damping)
-        if not (np.isfinite(damping) and damping >= 0):
+    def check_options(self, options: dict) -> None:
+        unknown = sorted(set(options) - {"damping"})
+        if unknown:
+            raise InputError("run", unknown, "only damping (a drag rate in 1/s)")
+        damping = options.get("damping", 0.0)
+        if not (isinstance(damping, (int, float)) and np.isfinite(damping) and damping >= 0):
             raise InputError("damping", damping, "a drag rate >= 0 (1/s)")
-        k = 0
-        while True:
-            if steps is not None and k >= steps:
-                break
-            if t_end is not None and self.state.t >= t_end * (1 - 1e-12):
-                break
-            dt = self.step_size()
-            if t_end is not None:
-                dt = min(dt, t_end - self.state.t)
-            try:
-                fluid_step(self.model, self.state, self.nlist, dt, damping)
-            except SimulationError as exc:
-                self._fail(str(exc))
-            k += 1
-            if k % self.check_every == 0:
-                self._check()
-            if callback is not None and k % every == 0:
-                callback(self)
+
+    def advance(self, dt: float, damping: float = 0.0) -> None:
+        """One step (:func:`~lagfsi.fluid.step.fluid_step`); ``damping`` [1/s] an artificial
+        drag for settling runs."""
+        fluid_step(self.model, self.state, self.nlist, dt, float(damping))
+
+    def problem(self) -> str | None:
+        return fluid_state_problem(self.model, self.state, self.MAX_MACH)
+
+    def final_problem(self) -> str | None:
         try:
             check_leaks(self.model, self.state)
         except SimulationError as exc:
-            self._fail(str(exc))
-        self._check()
-        return self.state
+            return str(exc)
+        return self.problem()
 
-    def _check(self) -> None:
-        problem = fluid_state_problem(self.model, self.state, self.MAX_MACH)
-        if problem is not None:
-            self._fail(problem)
+    def keep_good(self) -> None:
         self._good = self.state.snapshot(into=self._good)
 
-    def _fail(self, message: str) -> None:
+    def restore_good(self) -> None:
         self.state = self._good.restored()
         try:
             self.nlist.update(self.state, force=True)
         except SimulationError:
-            pass  # the good state is kept as it is; the message below says what went wrong
-        raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
+            pass  # the good state is kept as it is; the failure's message says what went wrong
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def checkpoint(self) -> dict[str, Array]:
+        """Everything a restart needs to continue bit for bit: the state's arrays (the fluid
+        rows in their current order) and t, step, dt; the Verlet list as it stands (its rows,
+        the positions it was built at, its rebuild count: a restart neither re-sorts nor
+        rebuilds early, so every later list and summation order is the uninterrupted run's);
+        the reference step dt0 of the adaptive control."""
+        st, nl = self.state, self.nlist
+        data: dict[str, Array] = {
+            "dt0": np.array(self.dt0),
+            "nlist.offsets": nl.offsets,
+            "nlist.indices": nl.indices,
+            "nlist.rebuilds": np.array(nl.rebuilds),
+        }
+        if nl.x_built is not None:
+            data["nlist.x_built"] = nl.x_built
+        for k, v in vars(st).items():
+            if isinstance(v, np.ndarray):
+                data[f"state.{k}"] = v
+        for k in self.SCALARS:
+            data[f"scalar.{k}"] = np.array(getattr(st, k))
+        return data
+
+    SCALARS = {"t": float, "step": int, "dt": float}
+
+    def restore(self, data: dict[str, Array], path: str = "checkpoint") -> None:
+        """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles, walls)."""
+        st = self.state
+        arrays = {}
+        for name, current in vars(st).items():
+            if not isinstance(current, np.ndarray):
+                continue
+            value = data.get(f"state.{name}")
+            if value is None or value.shape != current.shape or value.dtype != current.dtype:
+                got = None if value is None else (value.shape, str(value.dtype))
+                raise InputError(
+                    "restart",
+                    path,
+                    f"a checkpoint of this case (state.{name}: {(current.shape, str(current.dtype))}"
+                    f", the checkpoint has {got})",
+                )
+            arrays[name] = np.ascontiguousarray(value)
+        nf = self.model.n_fluid
+        # the wall rows never move: a checkpoint of another geometry shows here
+        if not np.array_equal(arrays["x"][nf:], st.x[nf:]):
+            raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
+        missing = [k for k in ("nlist.offsets", "nlist.indices", "nlist.x_built") if k not in data]
+        if missing or any(f"scalar.{k}" not in data for k in self.SCALARS):
+            raise InputError("restart", path, f"a complete fluid checkpoint (missing {missing})")
+        scalars = {k: cast(data[f"scalar.{k}"]) for k, cast in self.SCALARS.items()}
+        new = type(st)(**arrays, **scalars)
+        off, ind = data["nlist.offsets"], data["nlist.indices"]
+        bad = off.shape != (st.x.shape[0] + 1,) or data["nlist.x_built"].shape != st.x[:nf].shape
+        if bad or (ind.size and int(ind.max()) >= st.x.shape[0]):
+            raise InputError("restart", path, "a checkpoint of this case (neighbour list)")
+        nl = self.nlist
+        nl.offsets, nl.indices = np.ascontiguousarray(off), np.ascontiguousarray(ind)
+        nl.set_built(data["nlist.x_built"])
+        nl.rebuilds = int(data["nlist.rebuilds"])
+        self.state = new
+        if self.fixed_dt is None:
+            self.dt0 = float(data["dt0"])
+        self._good = new.snapshot()
 
     # -- results ----------------------------------------------------------------------------
     def kinetic_energy(self) -> float:

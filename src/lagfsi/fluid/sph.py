@@ -47,8 +47,7 @@ import math
 
 import numba as nb
 
-from ..core.kernels import kernel_grad_factor, kernel_sigma, kernel_value
-from ..core.pairs import periods, row_point, separation
+from ..core import kernel_grad_factor, kernel_sigma, kernel_value, periods, row_point, separation
 
 #: Regularisation of 1/r^2 in the artificial (Monaghan: 0.01) and laminar viscosity, times h^2.
 ETA2_ARTIFICIAL = 0.01

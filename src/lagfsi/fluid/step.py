@@ -17,7 +17,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ..core.neighbors import MAX_BLOCKS, max_move2, neighbor_csr, neighbor_csr_periodic
+from ..core import MAX_BLOCKS, max_move2, neighbor_csr, neighbor_csr_periodic
 from ..errors import SimulationError
 from .liquid import eos_fill, volumes
 from .model import FluidModel, FluidState

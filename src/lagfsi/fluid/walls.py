@@ -54,8 +54,7 @@ import math
 import numba as nb
 import numpy as np
 
-from ..core.kernels import kernel_w
-from ..core.pairs import periods, row_point, separation
+from ..core import kernel_w, periods, row_point, separation
 from .liquid import eos_density
 
 Array = np.ndarray

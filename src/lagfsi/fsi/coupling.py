@@ -39,65 +39,65 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numba as nb
 import numpy as np
 
-from ..core.kernels import kernel_grad_factor, kernel_sigma
-from ..core.pairs import periods, row_point, separation
-from ..errors import InputError, check_positive
-from ..fluid.sph import ETA2_ARTIFICIAL, ETA2_LAMINAR
+from ..core import (
+    Options,
+    Range,
+    Shape,
+    kernel_grad_factor,
+    kernel_sigma,
+    option,
+    periods,
+    row_point,
+    separation,
+)
+from ..fluid import ETA2_ARTIFICIAL, ETA2_LAMINAR
+from ..solid import DEFAULT_SAFETY, MAX_COURANT
 
 Array = np.ndarray
 
-COUPLING_METHODS = ("wall", "repulsive")
 #: Fraction of the overlap the paper-style repulsion removes per fluid step.
 REPULSION_KAPPA = 0.25
 
 
 @dataclass(frozen=True)
-class CouplingOptions:
-    """Choices of the fluid–solid coupling (module docstring for the equations).
+class CouplingOptions(Options):
+    """Choices of the fluid–solid coupling: the ``[coupling]`` table of a coupled case file
+    (module docstring for the equations)."""
 
-    method: "wall" (solid particles are Adami walls; default) or "repulsive" (the paper's).
-    substeps: solid sub-steps per fluid step; default the smallest number that keeps the
-        solid step at or below ``solid_safety`` dx / c_P.
-    solid_safety: the solid's Courant number (validation.md §9: 0.2-0.3).
-    container: a geometry shape (reference frame) the fluid must stay inside, e.g. the disk
-        a closed vessel encloses: a fluid particle outside it stops the run as a leak.
-    wall_acceleration: the solid particles' acceleration a_w in the Adami extrapolation
-        ("wall" method): "solid" (default) the solid's own, "none" a_w = 0. The term is an
-        explicit feedback: the pressure extrapolated to a solid particle a distance d behind
-        the water falls by rho_f a_w d as it accelerates away, which cuts its force one step
-        later, with a loop gain of order (rho_f/rho_s)(d/dx). For steel (gain ~0.1) it steadies
-        the coupled breathing: the undamped vessel's kinetic energy stays within 130-1200 J/m
-        over 10,000 steps with "solid" but climbs to 3e4 J/m with "none". For a structure about
-        as light as the water (gain ~1) it runs away: the rubber gate (validation/gate.py)
-        blows up within 25 fluid steps with "solid" (264 with its damping; tested) and runs
-        with "none", where the term's physical size is ~25 Pa against a ~1000 Pa load. Gravity
-        stays in the extrapolation either way.
-    """
+    TABLE = "coupling"
 
-    method: str = "wall"
-    substeps: int | None = None
-    solid_safety: float = 0.3
-    container: object | None = None
-    wall_acceleration: str = "solid"
-
-    def __post_init__(self) -> None:
-        if self.wall_acceleration not in ("none", "solid"):
-            raise InputError(
-                "coupling.wall_acceleration", self.wall_acceleration, '"none" or "solid"'
-            )
-        if self.method not in COUPLING_METHODS:
-            raise InputError("coupling.method", self.method, f"one of {list(COUPLING_METHODS)}")
-        if self.substeps is not None and (int(self.substeps) != self.substeps or self.substeps < 1):
-            raise InputError("coupling.substeps", self.substeps, "an integer >= 1 (or None)")
-        s = check_positive("coupling.solid_safety", self.solid_safety)
-        if s > 0.8:
-            raise InputError("coupling.solid_safety", s, "a Courant number in (0, 0.8]")
-        if self.container is not None and not hasattr(self.container, "contains"):
-            raise InputError("coupling.container", self.container, "a lagfsi geometry shape")
+    method: Literal["wall", "repulsive"] = option(
+        "wall",
+        "'wall' (the solid's particles are moving Adami wall particles of the fluid) or "
+        "'repulsive' (the seed paper's repulsion)",
+    )
+    substeps: int | None = option(
+        None,
+        "solid sub-steps per fluid step; none: the fewest that keep the solid step at or "
+        "below solid_safety dx / c_P",
+        range=Range(1, None),
+    )
+    solid_safety: float = option(
+        DEFAULT_SAFETY,
+        "the solid's Courant number (docs/validation.md §9)",
+        range=Range(0.0, MAX_COURANT, low_open=True),
+    )
+    container: Shape | None = option(
+        None,
+        "a shape (reference frame) the fluid must stay inside, e.g. the disk a closed vessel "
+        "encloses: a fluid particle outside it stops the run as a leak",
+    )
+    wall_acceleration: Literal["solid", "none"] = option(
+        "solid",
+        "'wall' method: the solid particles' acceleration a_w in the Adami extrapolation, the "
+        "solid's own ('solid') or 0 ('none': for a structure about as light as the water, "
+        "where the term's feedback runs away; docs/design-notes.md)",
+    )
 
 
 @nb.njit(parallel=True, cache=True)

@@ -44,10 +44,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..core.neighbors import neighbor_csr
+from ..core import Stepper, neighbor_csr
 from ..errors import InputError, SimulationError
-from ..fluid.model import FluidModel, FluidState
-from ..fluid.step import (
+from ..fluid import (
+    FluidModel,
+    FluidState,
     VerletList,
     correct,
     fluid_rates,
@@ -56,9 +57,7 @@ from ..fluid.step import (
     predict,
     time_step_limits,
 )
-from ..solid.integrate import verlet_step
-from ..solid.model import Model
-from ..solid.simulation import Simulation
+from ..solid import Model, Simulation, verlet_step
 from .coupling import REPULSION_KAPPA, CouplingOptions, repulsion_forces, solid_leaks, wall_reaction
 
 Array = np.ndarray
@@ -104,7 +103,7 @@ class _CoupledList(VerletList):
         return rebuilt
 
 
-class CoupledSimulation:
+class CoupledSimulation(Stepper):
     """A solid model and a fluid model, coupled (module docstring).
 
     ``solid``: a :class:`~lagfsi.model.Model` (2-D or 3-D, the same dx as the fluid);
@@ -180,15 +179,16 @@ class CoupledSimulation:
             f" solid step {self.dt / self.substeps:.4g} s = fluid step / {self.substeps} "
             f"(stable {self.dt_solid_max:.4g} s = {o.solid_safety:g} dx / c_P, c_P = {c_p:.1f} m/s)"
         )
-        self._good = (fs.snapshot(), self.solid.state.snapshot(), self.f_solid.copy())
+        self.keep_good()
 
     # -- one step ---------------------------------------------------------------------------
-    def step(self, damping: float = 0.0) -> None:
-        """One coupled step of size ``self.dt`` (module docstring). ``damping`` [1/s]: a drag
-        -c v on fluid and solid for runs to equilibrium (0 for dynamics)."""
+    def advance(self, dt: float, damping: float = 0.0) -> None:
+        """One coupled step of size ``dt`` [s] (module docstring; the run loop always passes
+        the fixed ``self.dt``). ``damping`` [1/s]: a drag -c v on fluid and solid for runs to
+        equilibrium (0 for dynamics)."""
         fm, fs, s = self.fluid, self.fstate, self.solid
         st, sm = s.state, s.model
-        nf, dt, k = fm.n_fluid, self.dt, self.substeps
+        nf, k = fm.n_fluid, self.substeps
         f_last = self.f_solid.copy()  # F^n
         # 1. the fluid's half kick and drift
         kick_drift(fm, fs, dt)
@@ -312,68 +312,55 @@ class CoupledSimulation:
         fs.a += out[:nf] / fs.mass[:nf, None]
         self.f_solid[:] = out[nf:]
 
-    # -- the run loop -----------------------------------------------------------------------
-    def run(
-        self,
-        t_end: float | None = None,
-        steps: int | None = None,
-        damping: float = 0.0,
-        callback: Callable[[CoupledSimulation], None] | None = None,
-        every: int = 1,
-    ) -> None:
-        """Advance by ``steps`` coupled steps or to time ``t_end`` [s] (whole steps, the last
-        one ending at or after t_end); ``damping`` [1/s] a drag for runs to equilibrium;
-        ``callback(sim)`` every ``every`` steps. Checks every ``check_every`` steps."""
-        if (steps is None) == (t_end is None):
-            raise InputError("run", (t_end, steps), "exactly one of t_end or steps")
-        if steps is None:
-            if not (math.isfinite(t_end) and t_end >= self.fstate.t):
-                raise InputError("t_end", t_end, f"a time >= the current t = {self.fstate.t:g} s")
-            steps = math.ceil((t_end - self.fstate.t) / self.dt - 1e-9)
-        if int(steps) != steps or steps < 0:
-            raise InputError("steps", steps, "a number of steps >= 0")
-        damping = float(damping)
-        if not (math.isfinite(damping) and damping >= 0):
-            raise InputError("damping", damping, "a drag rate >= 0 (1/s)")
-        for k in range(int(steps)):
-            try:
-                self.step(damping)
-            except SimulationError as exc:
-                self._fail(str(exc))
-            if (k + 1) % self.check_every == 0 or k + 1 == steps:
-                self._check()
-            if callback is not None and (k + 1) % every == 0:
-                callback(self)
-
+    # -- the run loop's hooks (lagfsi.core.stepping) ------------------------------------------
     @property
     def t(self) -> float:
         """Time [s]."""
         return self.fstate.t
 
-    def _check(self) -> None:
+    @property
+    def step(self) -> int:
+        """Fluid steps taken."""
+        return self.fstate.step
+
+    def step_size(self) -> float:
+        return self.dt
+
+    def check_options(self, options: dict) -> None:
+        unknown = sorted(set(options) - {"damping"})
+        if unknown:
+            raise InputError("run", unknown, "only damping (a drag rate in 1/s)")
+        damping = options.get("damping", 0.0)
+        if not (isinstance(damping, (int, float)) and math.isfinite(damping) and damping >= 0):
+            raise InputError("damping", damping, "a drag rate >= 0 (1/s)")
+
+    def problem(self) -> str | None:
         fm, fs, s = self.fluid, self.fstate, self.solid
         problem = fluid_state_problem(fm, fs, self.MAX_MACH)
         if problem is not None:
-            self._fail(problem)
+            return problem
         st = s.state
         bad = ~(np.all(np.isfinite(st.u), axis=1) & np.all(np.isfinite(st.v), axis=1))
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            self._fail(
+            return (
                 f"solid particle {i} (reference position {s.model.X[i].tolist()}) has a "
                 f"non-finite displacement or velocity at t = {fs.t:.6g} s (step {fs.step}); likely "
                 "cause: the solid sub-step is too large, or the interface force too violent"
             )
         lim = time_step_limits(fm, fs)
         if self.dt > 2.0 * lim["dt"]:
-            self._fail(
+            return (
                 f"the fluid step {self.dt:.4g} s is more than twice the current stable step "
                 f"{lim['dt']:.4g} s (acoustic {lim['acoustic']:.4g}, force {lim['force']:.4g}) at "
                 f"t = {fs.t:.6g} s: the flow has become too fast or violent for the fixed step"
             )
-        self._good = (fs.snapshot(), st.snapshot(), self.f_solid.copy())
+        return None
 
-    def _fail(self, message: str) -> None:
+    def keep_good(self) -> None:
+        self._good = (self.fstate.snapshot(), self.solid.state.snapshot(), self.f_solid.copy())
+
+    def restore_good(self) -> None:
         fs, ss, f = self._good
         self.fstate = fs.restored()
         self.solid.state.restore(ss)
@@ -385,8 +372,76 @@ class CoupledSimulation:
             self._sync_walls(0.0)
             self._neighbours(force=True)
         except SimulationError:
-            pass  # the good state is kept as it is; the message says what went wrong
-        raise SimulationError(message + f". State rolled back to t = {self.fstate.t:.6g} s.")
+            pass  # the good state is kept as it is; the failure's message says what went wrong
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def checkpoint(self) -> dict[str, Array]:
+        """Everything a restart needs to continue bit for bit: both states, both neighbour
+        lists as they stand (the fluid's with the solid rows' build positions, and for the
+        "repulsive" method the fluid–solid list), the interface forces and the steps."""
+        st, nl = self.fstate, self.nlist
+        data: dict[str, Array] = {f"solid.{k}": v for k, v in self.solid.checkpoint().items()}
+        data.update({
+            "dt": np.array(self.dt),
+            "substeps": np.array(self.substeps),
+            "f_solid": self.f_solid,
+            "held": self.held,
+            "nlist.offsets": nl.offsets,
+            "nlist.indices": nl.indices,
+            "nlist.rebuilds": np.array(nl.rebuilds),
+            "nlist.x_built": nl.x_built,
+            "nlist.solid_built": nl.solid_built,
+        })  # fmt: skip
+        if self._cross is not None:
+            data["cross.offsets"], data["cross.indices"] = self._cross
+            data["cross.built"] = self._cross_built
+        for k, v in vars(st).items():
+            if isinstance(v, np.ndarray):
+                data[f"fluid.state.{k}"] = v
+        for k in ("t", "step", "dt"):
+            data[f"fluid.scalar.{k}"] = np.array(getattr(st, k))
+        return data
+
+    def restore(self, data: dict[str, Array], path: str = "checkpoint") -> None:
+        """Continue from :meth:`checkpoint`'s ``data`` (of this case)."""
+        need = ["dt", "substeps", "f_solid", "held", "nlist.offsets", "nlist.indices",
+                "nlist.x_built", "nlist.solid_built", "fluid.scalar.t"]  # fmt: skip
+        missing = [k for k in need if k not in data]
+        if missing:
+            raise InputError("restart", path, f"a complete coupled checkpoint (missing {missing})")
+        if data["f_solid"].shape != self.f_solid.shape:
+            raise InputError("restart", path, "a checkpoint of this case (the solid differs)")
+        self.solid.restore({k[6:]: v for k, v in data.items() if k.startswith("solid.")}, path)
+        st = self.fstate
+        arrays = {}
+        for name, current in vars(st).items():
+            if not isinstance(current, np.ndarray):
+                continue
+            value = data.get(f"fluid.state.{name}")
+            if value is None or value.shape != current.shape or value.dtype != current.dtype:
+                raise InputError("restart", path, f"a checkpoint of this case (fluid.state.{name})")
+            arrays[name] = np.ascontiguousarray(value)
+        nf = self.fluid.n_fluid
+        if not np.array_equal(arrays["x"][nf : self.first_solid], st.x[nf : self.first_solid]):
+            raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
+        scalars = {"t": float(data["fluid.scalar.t"]), "step": int(data["fluid.scalar.step"]),
+                   "dt": float(data["fluid.scalar.dt"])}  # fmt: skip
+        self.fstate = type(st)(**arrays, **scalars)
+        self.dt = float(data["dt"])
+        self.substeps = int(data["substeps"])
+        self.f_solid[:] = data["f_solid"]
+        self.held = np.array(data["held"])
+        nl = self.nlist
+        nl.offsets = np.ascontiguousarray(data["nlist.offsets"])
+        nl.indices = np.ascontiguousarray(data["nlist.indices"])
+        nl.set_built(data["nlist.x_built"])
+        nl.solid_built = np.array(data["nlist.solid_built"])
+        nl.rebuilds = int(data["nlist.rebuilds"])
+        if "cross.offsets" in data:
+            self._cross = (np.ascontiguousarray(data["cross.offsets"]),
+                           np.ascontiguousarray(data["cross.indices"]))  # fmt: skip
+            self._cross_built = np.array(data["cross.built"])
+        self.keep_good()
 
     # -- results ----------------------------------------------------------------------------
     def momentum(self) -> Array:

@@ -1,8 +1,10 @@
-"""Checkpoints: the full state of a simulation in one ``.npz`` file, written atomically.
+"""Checkpoints: the whole state of a run in one ``.npz`` file, written atomically.
 
-Holds every array and scalar of the :class:`~lagfsi.state.State`, the contact list's build
-positions (so a restart rebuilds exactly the same candidate lists and sums forces in the same
-order: bit-identical continuation), the time step, and the case text it came from.
+A checkpoint holds the arrays a simulation gives (``sim.checkpoint()``: its state, neighbour
+lists and steps, enough to continue bit for bit with ``sim.restore(data)``), which physics
+wrote it (a solid, fluid or coupled run refuses another's), the case text it came from, and a
+few values of the run loop (``extra``: e.g. the next frame time). Physics-agnostic: the
+simulations say what goes in.
 """
 
 from __future__ import annotations
@@ -10,60 +12,57 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..solid.simulation import Simulation
 from .atomic import atomic_path
 
-FORMAT = 1
+FORMAT = 2
+PHYSICS_WORDS = {"solid": "a solid case's", "fluid": "a fluid case's", "fsi": "a coupled case's"}
 
 
-def save(path: str, sim: Simulation, case_text: str = "") -> None:
-    """Write ``sim``'s state to ``path`` atomically."""
-    data: dict[str, np.ndarray] = {
-        "format": np.array(FORMAT),
-        "dt": np.array(sim.dt),
+def save(
+    path: str,
+    physics: str,
+    data: dict[str, np.ndarray],
+    case_text: str = "",
+    extra: dict[str, float | str] | None = None,
+) -> None:
+    """Write ``data`` (arrays, from ``sim.checkpoint()``) of a ``physics`` run to ``path``
+    atomically, with the case text and the run loop's ``extra`` values (numbers or strings)."""
+    out: dict[str, np.ndarray] = {
+        "lagfsi_checkpoint": np.array(FORMAT),
+        "physics": np.array(physics),
         "case_text": np.array(case_text),
     }
-    for k, v in vars(sim.state).items():
-        if isinstance(v, np.ndarray):
-            data[f"state.{k}"] = v
-        elif isinstance(v, (int, float, np.integer, np.floating)):
-            data[f"scalar.{k}"] = np.array(v)
-    built = sim.forces.contacts.x_built
-    if built is not None:
-        data["contacts.x_built"] = built
+    for k, v in data.items():
+        out[f"data.{k}"] = np.asarray(v)
+    for k, v in (extra or {}).items():
+        out[f"extra.{k}"] = np.array(v)
     with atomic_path(path, suffix=".npz") as tmp, open(tmp, "wb") as fh:
-        np.savez(fh, **data)
+        np.savez(fh, **out)
 
 
-def load(path: str) -> dict[str, np.ndarray]:
+def load(path: str, physics: str) -> tuple[dict[str, np.ndarray], dict[str, float | str], str]:
+    """(data, extra, case text) of the checkpoint at ``path``; InputError (field ``restart``)
+    if it is not a lagfsi checkpoint or not one of a ``physics`` run."""
     try:
         with np.load(path, allow_pickle=False) as f:
-            data = {k: f[k] for k in f.files}
-    except (OSError, ValueError) as exc:
+            raw = {k: f[k] for k in f.files}
+    except (OSError, ValueError, EOFError) as exc:
         raise InputError("restart", path, f"a lagfsi checkpoint file (.npz) ({exc})") from None
-    if int(data.get("format", -1)) != FORMAT:
+    if "lagfsi_checkpoint" not in raw:
+        raise InputError("restart", path, "a lagfsi checkpoint file (.npz) (this is not one)")
+    if int(raw["lagfsi_checkpoint"]) != FORMAT:
         raise InputError("restart", path, f"a checkpoint of format {FORMAT}")
-    return data
-
-
-def restore(sim: Simulation, data: dict[str, np.ndarray]) -> None:
-    """Put a loaded checkpoint into ``sim`` (built from the same case)."""
-    st = sim.state
-    for key, value in data.items():
-        kind, _, name = key.partition(".")
-        if kind == "state":
-            current = getattr(st, name, None)
-            if not isinstance(current, np.ndarray) or current.shape != value.shape:
-                raise InputError(
-                    "restart",
-                    key,
-                    f"a checkpoint of this case (shape {None if current is None else current.shape})",
-                )
-            current[...] = value
-        elif kind == "scalar":
-            setattr(st, name, type(getattr(st, name))(value))
-    sim.dt = float(data["dt"])
-    if "contacts.x_built" in data:
-        sim.forces.contacts.x_built = None
-        sim.forces.contacts.update(data["contacts.x_built"])
-    sim._good = st.snapshot()
+    kind = str(raw["physics"])
+    if kind != physics:
+        raise InputError(
+            "restart",
+            path,
+            f"a checkpoint of {PHYSICS_WORDS[physics][:-2]} (this is {PHYSICS_WORDS.get(kind, kind)} "
+            "checkpoint)",
+        )
+    data = {k[5:]: v for k, v in raw.items() if k.startswith("data.")}
+    extra: dict[str, float | str] = {}
+    for key, value in raw.items():
+        if key.startswith("extra."):
+            extra[key[6:]] = str(value) if value.dtype.kind == "U" else float(value)
+    return data, extra, str(raw["case_text"])

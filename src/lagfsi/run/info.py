@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..case.solid import Case
-from ..solid.integrate import stable_time_step
+from ..case import Case
+from ..solid import stable_time_step
 
 #: Measured throughput of the bonded solid, particle-updates per second on 2 cores
 #: (benchmarks/solid_throughput.py, 3-D, 10k particles: 1.27e6). Used for the estimate only.
@@ -74,8 +74,7 @@ def describe_fluid_case(case) -> str:
     """A fluid case: particle counts, the initial time-step limits, step count and memory
     estimates, the methods. The rates of the initial state are evaluated once (for the force
     limit), which compiles the fluid kernels on first use."""
-    from ..fluid.simulation import FluidSimulation
-    from ..fluid.step import time_step_limits
+    from ..fluid import FluidSimulation, time_step_limits
 
     model = case.build()
     s, o = case.spec.simulation, case.spec.output
@@ -150,5 +149,5 @@ def describe_fsi_case(case) -> str:
         f"{sim.substeps} sub-steps at {SOLID_UPDATES_PER_S:.2g}/s + {FSI_SUBSTEP_OVERHEAD_S:g} s "
         "each), plus kernel compile on first use"
     )
-    lines.append("outputs: solid.pvd, fluid.pvd, series.csv, run.log, summary.json (no checkpoint)")
+    lines.append("outputs: solid.pvd, fluid.pvd, series.csv, checkpoint.npz, run.log, summary.json")
     return "\n".join(lines)

@@ -27,7 +27,7 @@ import tomllib
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ..case.solid import Case
+from ..case import Case
 from ..errors import InputError
 from ..io import write_text_atomic
 

@@ -4,11 +4,20 @@ What does not change in a run is the :class:`Model` (built by :class:`ModelBuild
 changes is the :class:`State`; :class:`Simulation` runs them (dynamics and static solves).
 """
 
-from .conditions import BodyForce, Displacement, Pressure, Traction, Velocity, fixed, roller
+from .conditions import (
+    BodyForce,
+    Displacement,
+    Load,
+    Pressure,
+    Traction,
+    Velocity,
+    fixed,
+    roller,
+)
 from .forces import ForceEvaluator
 from .integrate import DEFAULT_SAFETY, MAX_COURANT, stable_time_step, verlet_step
 from .material import STEEL, ElasticSolid
-from .model import Model, ModelBuilder, SolidOptions
+from .model import DX_RANGE, Model, ModelBuilder, SolidOptions
 from .results import (
     contact_pressure,
     reaction,
@@ -35,9 +44,9 @@ from .simulation import Simulation, StaticInfo
 from .state import State
 
 __all__ = [
-    "BodyForce", "Displacement", "Pressure", "Traction", "Velocity", "fixed", "roller",
+    "BodyForce", "Displacement", "Load", "Pressure", "Traction", "Velocity", "fixed", "roller",
     "ForceEvaluator", "DEFAULT_SAFETY", "MAX_COURANT", "stable_time_step", "verlet_step",
-    "STEEL", "ElasticSolid", "Model", "ModelBuilder", "SolidOptions",
+    "STEEL", "ElasticSolid", "DX_RANGE", "Model", "ModelBuilder", "SolidOptions",
     "contact_pressure", "reaction", "rigid_reaction", "section_average", "strain",
     "strain_energy", "stress", "von_mises",
     "Free", "HalfSpace", "ParticleRigid", "Prescribed", "RigidBox", "RigidContact",

@@ -12,8 +12,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..core.kernels import CUBIC_SPLINE, kernel_w
-from ..core.neighbors import neighbor_csr
+from ..core import CUBIC_SPLINE, Range, kernel_w, neighbor_csr
 from ..errors import InputError
 
 Array = np.ndarray
@@ -97,8 +96,5 @@ def is_linked(offsets: Array, indices: Array, i: int, j: int) -> bool:
     return False
 
 
-def check_horizon(horizon_dx: float) -> float:
-    """The horizon in units of dx must reach the nearest neighbours and stay local."""
-    if not (1.0 < horizon_dx <= 4.0):
-        raise InputError("solid.horizon_dx", horizon_dx, "a number in (1, 4] (horizon / dx)")
-    return float(horizon_dx)
+#: Horizons accepted, in units of dx: they must reach the nearest neighbours and stay local.
+HORIZON_RANGE = Range(1.0, 4.0, low_open=True)

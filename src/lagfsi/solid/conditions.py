@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.geometry import Region
+from ..core import Region
 from ..errors import InputError, check_finite
 
 Array = np.ndarray

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..core.neighbors import max_move2, neighbor_csr
+from ..core import max_move2, neighbor_csr
 from .bonds import is_linked
 
 Array = np.ndarray

@@ -34,15 +34,19 @@ moduli [Pa], forces [N].
 from __future__ import annotations
 
 import functools
+import typing
+from typing import Literal
 
 import numba as nb
 import numpy as np
 
-from ..core.kernels import CUBIC_SPLINE, kernel_w
+from ..core import CUBIC_SPLINE, kernel_w
 
 STRAIN_SVK = 0
 STRAIN_LINEAR = 1
-STRAIN_KINDS = {"svk": STRAIN_SVK, "linear": STRAIN_LINEAR}
+#: The stress laws by name, as SolidOptions.strain takes them.
+StrainName = Literal["svk", "linear"]
+STRAIN_KINDS = dict(zip(typing.get_args(StrainName), (STRAIN_SVK, STRAIN_LINEAR), strict=True))
 
 
 @nb.njit(cache=True, inline="always")

@@ -5,35 +5,25 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..errors import InputError, as_number, check_positive
+from ..core import POSITIVE, Options, Range, option
 
 
 @dataclass(frozen=True)
-class ElasticSolid:
-    """Isotropic elastic solid.
+class ElasticSolid(Options):
+    """Isotropic linear-elastic solid: a ``[materials.NAME]`` table of a case file with
+    ``kind = "elastic"`` (the table's NAME is its ``name``).
 
-    Attributes:
-        E: Young's modulus [Pa], > 0.
-        nu: Poisson's ratio [-], in (-1, 0.5).
-        rho: density [kg/m^3], > 0.
-        name: a label used in output.
-
-    Lamé constants (reference: any elasticity text, e.g. Timoshenko & Goodier):
+    Lamé constants (any elasticity text, e.g. Timoshenko & Goodier):
     lambda = E nu / ((1 + nu)(1 - 2 nu)), G = E / (2 (1 + nu)), K = E / (3 (1 - 2 nu)).
     """
 
-    E: float
-    nu: float
-    rho: float
-    name: str = "solid"
+    E: float = option(doc="Young's modulus", unit="Pa", range=POSITIVE)
+    nu: float = option(doc="Poisson's ratio", range=Range(-1.0, 0.5, low_open=True, high_open=True))
+    rho: float = option(doc="density", unit="kg/m^3", range=POSITIVE)
+    name: str = option("solid", "a label used in output (in a case file: the table's NAME)")
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "E", check_positive(f"material[{self.name}].E", self.E))
-        object.__setattr__(self, "rho", check_positive(f"material[{self.name}].rho", self.rho))
-        nu = as_number(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
-        if not math.isfinite(nu) or not -1.0 < nu < 0.5:
-            raise InputError(f"material[{self.name}].nu", self.nu, "a number in (-1, 0.5)")
-        object.__setattr__(self, "nu", nu)
+    def default_table(self) -> str:
+        return f"material[{self.name}]"
 
     @property
     def lam(self) -> float:

@@ -15,72 +15,88 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numba as nb
 import numpy as np
 
-from ..core.geometry import Box, Region, fill
-from ..core.kernels import CUBIC_SPLINE, kernel_w
-from ..core.neighbors import neighbor_csr
+from ..core import (
+    CUBIC_SPLINE,
+    NON_NEGATIVE,
+    POSITIVE,
+    Box,
+    Options,
+    Range,
+    Region,
+    fill,
+    kernel_w,
+    neighbor_csr,
+    option,
+)
 from ..errors import InputError, check_positive
 from . import conditions as bcs
 from . import rigid as rb
-from .bonds import build_bonds, check_horizon, shape_tensor_inverse
-from .correspondence import STRAIN_KINDS, hourglass_tensor, weight_classes
+from .bonds import HORIZON_RANGE, build_bonds, shape_tensor_inverse
+from .correspondence import StrainName, hourglass_tensor, weight_classes
 from .material import ElasticSolid
 from .pair_bond import pair_bond_constant
 
 Array = np.ndarray
-SOLID_MODELS = ("correspondence", "pair_bond")
 #: Lattice spacings accepted [m]: from a micrometre-scale lattice to a kilometre.
 DX_RANGE = (1e-9, 1e3)
 
 
 @dataclass(frozen=True)
-class SolidOptions:
-    """Choices of the solid method.
+class SolidOptions(Options):
+    """Choices of the solid method: the ``[solid]`` table of a case file (one declaration per
+    option: see :mod:`lagfsi.core.options`)."""
 
-    model: "correspondence" (default: any nu, Hooke's law from E and nu) or "pair_bond" (the
-        paper-literal central springs; pins nu, see :mod:`lagfsi.solid`).
-    strain: "svk" (default, finite strain, rotation-safe) or "linear" (small strain).
-    horizon_dx: bond horizon / dx; pairs closer than this in the reference state are linked.
-        The default 1.99 links each particle to the 3^dim - 1 cubes it touches (face, edge,
-        corner): the paper's "fused" neighbours.
-    hourglass: alpha, the weight of the hourglass energy (alpha/4) sum c_ij |F_i X_ij - x_ij|^2
-        (lagfsi.solid). It acts only on non-affine motion, so it does not bias homogeneous
-        static answers; 0.5 makes the checkerboard mode as stiff as an ordinary short wave.
-    contact_stiffness: kappa, the unlinked-contact penalty relative to a cube's stiffness.
-    viscosity: beta, Kelvin–Voigt (stiffness-proportional) damping, correspondence model only:
-        a viscous Cauchy stress eta (lambda tr(D) I + 2 G D), D the rate of deformation
-        sym(Fdot F^-1) (objective), with eta = beta dx / c_P
-        [s], so the modal damping ratio is beta omega dx / (2 c_P): beta at the lattice's top
-        frequency 2 c_P/dx, negligible for slow modes; 0 (default) is undamped. For FSI runs
-        whose solid picks up high-frequency jitter (lagfsi.validation.gate). In [0, 0.25]; the
-        stable step shrinks by sqrt(1 + beta^2) - beta.
-    """
+    TABLE = "solid"
 
-    model: str = "correspondence"
-    strain: str = "svk"
-    horizon_dx: float = 1.99
-    hourglass: float = 0.5
-    contact_stiffness: float = 1.0
-    viscosity: float = 0.0
+    model: Literal["correspondence", "pair_bond"] = option(
+        "correspondence",
+        "the force model: 'correspondence' (any nu: Hooke's law from E and nu through a "
+        "kernel-corrected deformation gradient) or 'pair_bond' (the seed paper's central "
+        "springs; pins nu to 1/4, 1/3 in plane stress)",
+    )
+    strain: StrainName = option(
+        "svk",
+        "the stress law: 'svk' (St Venant-Kirchhoff, finite strain, rotation-safe) or 'linear' "
+        "(small strain, small rotations)",
+    )
+    horizon_dx: float = option(
+        1.99,
+        "bond horizon / dx: particles closer than this in the reference state are linked; 1.99 "
+        "links each particle to the 3^dim - 1 cubes it touches (face, edge, corner)",
+        unit="dx",
+        range=HORIZON_RANGE,
+    )
+    hourglass: float = option(
+        0.5,
+        "alpha, the weight of the hourglass energy (alpha/4) sum c_ij |F_i X_ij - x_ij|^2; acts "
+        "only on non-affine motion (0.5 makes the checkerboard mode as stiff as a short wave)",
+        range=NON_NEGATIVE,
+    )
+    contact_stiffness: float = option(
+        1.0,
+        "kappa, the penalty of unlinked contact relative to a particle cube's stiffness",
+        range=POSITIVE,
+    )
+    viscosity: float = option(
+        0.0,
+        "beta, Kelvin-Voigt damping (correspondence only): a viscous stress eta (lambda tr(D) I "
+        "+ 2 G D), eta = beta dx / c_P, so the damping ratio is beta omega dx / (2 c_P); the "
+        "stable step shrinks by sqrt(1 + beta^2) - beta",
+        range=Range(0.0, 0.25),
+    )
 
-    def __post_init__(self) -> None:
-        if not (np.isfinite(self.viscosity) and 0.0 <= self.viscosity <= 0.25):
-            raise InputError("solid.viscosity", self.viscosity, "a damping ratio in [0, 0.25]")
+    def check(self) -> None:
         if self.viscosity > 0 and self.model != "correspondence":
             raise InputError(
-                "solid.viscosity", self.viscosity, '0 for the "pair_bond" model (no damping there)'
+                f"{self.table}.viscosity",
+                self.viscosity,
+                '0 for the "pair_bond" model (no damping there)',
             )
-        if self.model not in SOLID_MODELS:
-            raise InputError("solid.model", self.model, f"one of {list(SOLID_MODELS)}")
-        if self.strain not in STRAIN_KINDS:
-            raise InputError("solid.strain", self.strain, f"one of {list(STRAIN_KINDS)}")
-        check_horizon(self.horizon_dx)
-        if not (self.hourglass >= 0 and np.isfinite(self.hourglass)):
-            raise InputError("solid.hourglass", self.hourglass, "a finite number >= 0")
-        check_positive("solid.contact_stiffness", self.contact_stiffness)
 
 
 @dataclass

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..core.kernels import CUBIC_SPLINE, kernel_w, kernel_w_many
+from ..core import CUBIC_SPLINE, kernel_w, kernel_w_many
 
 
 @nb.njit(cache=True, inline="always")

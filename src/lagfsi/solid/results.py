@@ -125,7 +125,7 @@ def strain_energy(model: Model, state: State) -> float:
     energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid), whose negative
     gradient the internal forces are. psi = lambda/2 tr(E)^2 + G E:E with E the Green strain
     (St Venant-Kirchhoff) or the small strain ("linear")."""
-    from ..core.kernels import CUBIC_SPLINE, kernel_w_many
+    from ..core import CUBIC_SPLINE, kernel_w_many
 
     if model.options.model != "correspondence":
         raise ValueError("strain_energy is defined for the correspondence model")

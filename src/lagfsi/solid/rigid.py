@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core import NON_NEGATIVE, POSITIVE, Options, option
 from ..errors import InputError, check_finite, check_positive
 
 Array = np.ndarray
@@ -240,27 +241,25 @@ class Free:
 
 
 @dataclass(frozen=True)
-class RigidContact:
-    """Penalty contact of a rigid body with the solid particles (:mod:`lagfsi.contact`).
+class RigidContact(Options):
+    """Penalty contact of a rigid body with the solid particles
+    (:mod:`lagfsi.solid.rigid_contact`): the ``contact`` table of a ``[[rigid_bodies]]`` entry.
 
-    ``stiffness``: kappa_r, the normal penalty relative to a particle cube's axial stiffness
-    k_cube = (lambda + 2G) dx^(dim-2) t, so k_c = kappa_r k_cube [N/m]. Under a contact
-    pressure p the penetration is (p / (lambda + 2G)) dx / kappa_r: for steel at 1 GPa and the
-    default kappa_r = 10, 3.6e-4 dx. The stable step includes omega_c = sqrt(k_c / m).
-    ``friction``: Coulomb coefficient mu (0: frictionless). ``tangential_stiffness``: the
-    stick spring k_t / k_c of the friction model (Cundall & Strack 1979).
+    The normal penalty is k_c = kappa_r k_cube [N/m], k_cube = (lambda + 2G) dx^(dim-2) t a
+    particle cube's axial stiffness: under a contact pressure p the penetration is
+    (p / (lambda + 2G)) dx / kappa_r (steel at 1 GPa, kappa_r = 10: 3.6e-4 dx). The stable
+    step includes omega_c = sqrt(k_c / m).
     """
 
-    stiffness: float = 10.0
-    friction: float = 0.0
-    tangential_stiffness: float = 1.0
+    TABLE = "rigid.contact"
 
-    def __post_init__(self) -> None:
-        check_positive("rigid.contact.stiffness", self.stiffness)
-        mu = check_finite("rigid.contact.friction", self.friction)
-        if mu < 0:
-            raise InputError("rigid.contact.friction", self.friction, "a coefficient >= 0")
-        check_positive("rigid.contact.tangential_stiffness", self.tangential_stiffness)
+    stiffness: float = option(
+        10.0, "kappa_r, the normal penalty / a particle cube's axial stiffness", range=POSITIVE
+    )
+    friction: float = option(0.0, "Coulomb coefficient mu (0: frictionless)", range=NON_NEGATIVE)
+    tangential_stiffness: float = option(
+        1.0, "the friction stick spring k_t / k_c (Cundall & Strack 1979)", range=POSITIVE
+    )
 
 
 @dataclass

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core import Stepper
 from ..errors import InputError, SimulationError
 from . import rigid_motion as rb
 from .forces import ForceEvaluator
@@ -43,11 +44,13 @@ class StaticInfo:
     wall_time_s: float
 
 
-class Simulation:
-    """A model and its evolving state.
+class Simulation(Stepper):
+    """A model and its evolving state; the run loop is :class:`~lagfsi.core.stepping.Stepper`.
 
     ``dt`` [s]: the time step; default ``safety * dx / c_P``. A ``dt`` above the stable step
     is refused. ``log``: where progress lines go (``print`` by default; None for silence).
+    Every ``check_every`` steps the state is checked (finite values, the Courant condition)
+    and kept as the last good state.
     """
 
     def __init__(
@@ -84,47 +87,42 @@ class Simulation:
         self.forces(self.state)
         self._good = self.state.snapshot()
 
-    # -- dynamic --------------------------------------------------------------------------
-    def run(
-        self,
-        steps: int | None = None,
-        t_end: float | None = None,
-        callback: Callable[[Simulation], None] | None = None,
-        every: int = 1,
-    ) -> State:
-        """Advance by ``steps`` steps or to time ``t_end`` [s]; ``callback(sim)`` every ``every`` steps."""
-        if (steps is None) == (t_end is None):
-            raise InputError("run", (steps, t_end), "exactly one of steps or t_end")
-        if steps is None:
-            n_steps = int(np.ceil((t_end - self.state.t) / self.dt - 1e-9))
-        else:
-            n_steps = int(steps)
-        if n_steps < 0:
-            raise InputError("steps", n_steps, "a number of steps >= 0")
-        for k in range(n_steps):
-            try:
-                verlet_step(self.model, self.state, self.forces, self.dt, self.free)
-            except SimulationError as exc:  # e.g. the neighbour search saw a particle fly off
-                self._fail(f"{exc} (at t = {self.state.t:.6g} s, step {self.state.step})")
-            if (k + 1) % self.check_every == 0 or k + 1 == n_steps:
-                self._check()
-            if callback is not None and (k + 1) % every == 0:
-                callback(self)
-        return self.state
+    # -- the run loop's hooks (lagfsi.core.stepping) ------------------------------------------
+    @property
+    def t(self) -> float:
+        return self.state.t
 
-    def _check(self) -> None:
+    @property
+    def step(self) -> int:
+        return self.state.step
+
+    def step_size(self) -> float:
+        return self.dt
+
+    def check_options(self, options: dict) -> None:
+        if options:
+            raise InputError("run", sorted(options), "no options for a solid run")
+
+    def advance(self, dt: float) -> None:
+        verlet_step(self.model, self.state, self.forces, dt, self.free)
+
+    def step_failed(self, exc: SimulationError) -> str:
+        # e.g. the neighbour search saw a particle fly off
+        return f"{exc} (at t = {self.state.t:.6g} s, step {self.state.step})"
+
+    def problem(self) -> str | None:
         s, m = self.state, self.model
         bad = ~(np.all(np.isfinite(s.u), axis=1) & np.all(np.isfinite(s.v), axis=1))
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            self._fail(
+            return (
                 f"particle {i} (reference position {m.X[i].tolist()}) has a non-finite "
                 f"displacement or velocity at t = {s.t:.6g} s (step {s.step}); likely cause: "
                 "the time step is too large for the stiffness, or a contact overlap too deep"
             )
         if m.rigid and not (np.all(np.isfinite(s.rb_x)) and np.all(np.isfinite(s.rb_v))):
             b = int(np.flatnonzero(~np.all(np.isfinite(s.rb_x + s.rb_v), axis=1))[0])
-            self._fail(
+            return (
                 f"rigid body {m.rigid[b].name!r} has a non-finite position or velocity at "
                 f"t = {s.t:.6g} s (step {s.step}); likely cause: the time step is too large for "
                 "the contact stiffness, or the body was driven too deep into the particles"
@@ -134,22 +132,61 @@ class Simulation:
         rigid_speed = float(np.max(np.linalg.norm(s.rb_v, axis=1))) if m.rigid else 0.0
         if self.dt > stable_time_step(m, MAX_COURANT, max(speed[i], rigid_speed)):
             if rigid_speed > speed[i]:
-                self._fail(
+                return (
                     f"a rigid body moves at {rigid_speed:.4g} m/s at t = {s.t:.6g} s: the "
                     f"Courant condition (dt <= {MAX_COURANT} of the stable step at that speed) "
                     "is violated; slow the prescribed motion or lower the time step"
                 )
-            self._fail(
+            return (
                 f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
                 f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
                 "gone unstable (time step too large, or a load too violent)"
             )
-        self._good = s.snapshot()
+        return None
 
-    def _fail(self, message: str) -> None:
+    def keep_good(self) -> None:
+        self._good = self.state.snapshot()
+
+    def restore_good(self) -> None:
         self.state.restore(self._good)
         self.forces(self.state)  # the work arrays of the good state
-        raise SimulationError(message + f". State rolled back to t = {self.state.t:.6g} s.")
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def checkpoint(self) -> dict[str, np.ndarray]:
+        """Everything a restart needs to continue bit for bit: the state's arrays and scalars,
+        the contact list's build positions (the same candidate lists, summed in the same
+        order) and the time step."""
+        data: dict[str, np.ndarray] = {"dt": np.array(self.dt)}
+        for k, v in vars(self.state).items():
+            if isinstance(v, np.ndarray):
+                data[f"state.{k}"] = v
+            else:
+                data[f"scalar.{k}"] = np.array(v)
+        if self.forces.contacts.x_built is not None:
+            data["contacts.x_built"] = self.forces.contacts.x_built
+        return data
+
+    def restore(self, data: dict[str, np.ndarray], path: str = "checkpoint") -> None:
+        """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles)."""
+        st = self.state
+        for key, value in data.items():
+            kind, _, name = key.partition(".")
+            if kind == "state":
+                current = getattr(st, name, None)
+                if not isinstance(current, np.ndarray) or current.shape != value.shape:
+                    got = None if current is None else current.shape
+                    raise InputError(
+                        "restart", path, f"a checkpoint of this case ({key}: shape {got}, the "
+                        f"checkpoint has {value.shape})",
+                    )  # fmt: skip
+                current[...] = value
+            elif kind == "scalar":
+                setattr(st, name, type(getattr(st, name))(value))
+        self.dt = float(data["dt"])
+        if "contacts.x_built" in data:
+            self.forces.contacts.x_built = None
+            self.forces.contacts.update(data["contacts.x_built"])
+        self.keep_good()
 
     # -- quasi-static -----------------------------------------------------------------------
     def solve_static(
@@ -157,6 +194,7 @@ class Simulation:
         tol: float = 1e-8,
         max_iter: int = 200_000,
         rigid_displacement: dict[str, Sequence[float]] | None = None,
+        callback: Callable[[Simulation], None] | None = None,
     ) -> StaticInfo:
         """Dynamic relaxation to equilibrium under the final values of all conditions.
 
@@ -166,7 +204,8 @@ class Simulation:
         state). Free rigid bodies are refused (they need a dynamic run).
         Stops when ||f_free|| <= tol * ||f_load||, f_load being the forces on the prescribed
         components (reactions), the applied loads and the rigid contact forces. Returns the
-        iterations used.
+        iterations used. ``callback(sim)`` runs at every check (each ``check_every``
+        iterations): a runner's progress and interrupts.
         """
         if not (0 < tol < 1):
             raise InputError("tol", tol, "a relative tolerance in (0, 1)")
@@ -182,8 +221,10 @@ class Simulation:
                 res = self._residual()
             if it % self.check_every == 0:
                 if not np.all(np.isfinite(s.u)):
-                    self._fail(f"dynamic relaxation diverged at iteration {it}")
-                self._good = s.snapshot()
+                    self.fail(f"dynamic relaxation diverged at iteration {it}")
+                self.keep_good()
+                if callback is not None:
+                    callback(self)
         res = self._residual()
         s.v[:] = 0.0
         info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)

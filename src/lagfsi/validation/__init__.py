@@ -1,19 +1,25 @@
 """Built-in validation cases, each checked against its analytical reference.
 
-``CASES`` maps a case name to a function returning a :class:`~.report.CaseResult`.
+``CASES`` maps a case name to a function returning a :class:`~.report.CaseResult`; ``QUICK``
+are the cases of the quick start (``lagfsi validate``: under 2 minutes on 2 cores, compile
+included), ``lagfsi validate --full`` runs them all. The references are in
+``docs/validation.md``; the built-in case files in :mod:`lagfsi.validation.cases`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
+from . import cases
 from .bar import compression, shear, tension
 from .fluid import dambreak, hydrostatic, poiseuille
 from .gate import gate
 from .hertz import hertz, hertz3d
 from .hertz_study import hertz_study
 from .patch import patch
-from .report import CaseResult, format_table
+from .plots import summary_figure
+from .report import CaseResult, format_table, write_json_atomic
+from .report_md import write_report
 from .vessel import vessel
 
 CASES: dict[str, Callable[[], CaseResult]] = {
@@ -31,7 +37,21 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "gate": gate,
 }
 
-__all__ = ["CASES", "CaseResult", "format_table", "run_case"]
+#: The quick start: one solid case of each kind (tension, shear, the patch test) and the
+#: hydrostatic tank, a few seconds each once compiled.
+QUICK = ("tension", "shear", "patch", "hydrostatic")
+
+__all__ = [
+    "CASES",
+    "QUICK",
+    "CaseResult",
+    "cases",
+    "format_table",
+    "run_case",
+    "summary_figure",
+    "write_json_atomic",
+    "write_report",
+]
 
 
 def run_case(name: str, out_dir: str | None = None) -> CaseResult:

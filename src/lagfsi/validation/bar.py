@@ -24,11 +24,9 @@ import warnings
 
 import numpy as np
 
-from ..case.solid import Case, builtin_case_dict
-from ..solid.material import STEEL, ElasticSolid
-from ..solid.model import SolidOptions
-from ..solid.results import reaction, section_average, stress
-from ..solid.simulation import Simulation
+from ..case import Case
+from ..solid import STEEL, ElasticSolid, Simulation, SolidOptions, reaction, section_average, stress
+from .cases import data as builtin_case_dict
 from .report import CaseResult
 
 PAPER_DX = 0.0234  # m

@@ -23,12 +23,11 @@ import time
 
 import numpy as np
 
-from ..case.solid import Case, builtin_case_dict
-from ..core.neighbors import neighbor_csr
+from ..case import Case
+from ..core import neighbor_csr
 from ..errors import SimulationError
-from ..fluid.options import FluidOptions
-from ..fluid.simulation import FluidSimulation
-from ..fluid.walls import find_leaks
+from ..fluid import FluidOptions, FluidSimulation, find_leaks
+from .cases import data as builtin_case_dict
 from .report import CaseResult
 
 G = 9.81  # m/s^2

@@ -64,17 +64,20 @@ import time
 
 import numpy as np
 
-from ..core.geometry import Box, Region, slab_region
+from ..core import Box, Region, slab_region
 from ..errors import InputError, SimulationError, check_positive
-from ..fluid.liquid import WATER
-from ..fluid.model import FluidBuilder, FluidModel
-from ..fluid.options import FluidOptions
-from ..fsi.coupling import CouplingOptions
-from ..fsi.simulation import CoupledSimulation
-from ..solid import conditions as bcs
-from ..solid.material import ElasticSolid
-from ..solid.model import Model, ModelBuilder, SolidOptions
-from ..solid.simulation import Simulation
+from ..fluid import WATER, FluidBuilder, FluidModel, FluidOptions
+from ..fsi import CoupledSimulation, CouplingOptions
+from ..solid import (
+    BodyForce,
+    ElasticSolid,
+    Model,
+    ModelBuilder,
+    Simulation,
+    SolidOptions,
+    Traction,
+    fixed,
+)
 from .report import CaseResult
 
 Array = np.ndarray
@@ -136,9 +139,9 @@ def gate_solid(dx: float = FULL_DX, gravity: bool = True) -> ModelBuilder:
     _, rows = gate_rows(dx)
     sb = ModelBuilder(2, dx, "strain")
     sb.add_box("gate", (n_thick, rows), RUBBER, origin=(GATE_X, 0.0))
-    sb.add(bcs.fixed(slab_region("clamp", 1, CLAMP_Y, math.inf), 2))
+    sb.add(fixed(slab_region("clamp", 1, CLAMP_Y, math.inf), 2))
     if gravity:
-        sb.add(bcs.BodyForce((0.0, -G)))
+        sb.add(BodyForce((0.0, -G)))
     return sb
 
 
@@ -238,7 +241,7 @@ def static_bending(dx: float = FULL_DX, q: float = 10.0, tol: float = 1e-6) -> d
     5/6): w = q L^4 / (8 E' I) + q L^2 / (2 (5/6) G t), L the free length. Small q: linear."""
     sb = gate_solid(dx, gravity=False)
     wet = Region("wet", lambda X: (X[:, 0] < GATE_X + dx) & (X[:, 1] < CLAMP_Y))
-    sb.add(bcs.Traction(wet, (q, 0.0)))
+    sb.add(Traction(wet, (q, 0.0)))
     model = sb.build()
     sim = Simulation(model, log=None)
     info = sim.solve_static(tol=tol)

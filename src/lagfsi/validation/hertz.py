@@ -53,11 +53,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..case.solid import Case, builtin_case_dict
+from ..case import Case
 from ..errors import InputError
-from ..solid.material import STEEL, ElasticSolid
-from ..solid.results import contact_pressure
-from ..solid.simulation import Simulation
+from ..solid import STEEL, ElasticSolid, Simulation, contact_pressure
+from .cases import data as builtin_case_dict
 from .hertz_plot import plot_fig3
 from .hertz_theory import (
     PAPER_FIGURES,

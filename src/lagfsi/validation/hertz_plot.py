@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from ..solid.material import STEEL
+from ..solid import STEEL
 from .hertz_theory import PAPER_FIGURES, R_PAPER, e_star, paper_recipe
 
 

@@ -18,9 +18,9 @@ import os
 import tempfile
 import time
 
-from ..case.solid import CASES_DIR
-from ..run.sweep import sweep
-from ..solid.material import STEEL
+from ..run import run_sweep as sweep
+from ..solid import STEEL
+from .cases import CASES_DIR
 from .hertz_theory import e_star, load_2d, paper_recipe
 from .report import CaseResult
 

@@ -10,7 +10,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from ..solid.material import STEEL, ElasticSolid
+from ..solid import STEEL, ElasticSolid
 
 R_PAPER = 2.0  # m, the paper's disk
 #: The paper's own figures (§4.3 text): load "2.66 to 5.98 kN", peak stress "7.3 to 10 GPa",

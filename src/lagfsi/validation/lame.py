@@ -49,13 +49,9 @@ import time
 
 import numpy as np
 
-from ..core.geometry import Annulus, Disk, Region, fill
+from ..core import Annulus, Disk, Region, fill
 from ..errors import InputError, check_finite, check_positive
-from ..solid import conditions as bcs
-from ..solid.material import STEEL, ElasticSolid
-from ..solid.model import Model, ModelBuilder, SolidOptions
-from ..solid.results import stress
-from ..solid.simulation import Simulation
+from ..solid import STEEL, ElasticSolid, Load, Model, ModelBuilder, Simulation, SolidOptions, stress
 from .report import CaseResult
 
 Array = np.ndarray
@@ -315,7 +311,7 @@ def ring_builder(
     return builder
 
 
-def add_inner_pressure(model: Model, a: float, p: float) -> bcs.Load:
+def add_inner_pressure(model: Model, a: float, p: float) -> Load:
     """Append the arc-share load of a pressure ``p`` [Pa] on the circle r = ``a`` [m]
     (:func:`pressure_forces`) on the model's "inner" region to ``model.loads``; returns it.
 
@@ -323,7 +319,7 @@ def add_inner_pressure(model: Model, a: float, p: float) -> bcs.Load:
     """
     idx = model.region("inner")
     force = pressure_forces(model.X[idx], a, check_finite("pressure", p), model.thickness)
-    load = bcs.Load("inner_pressure", idx, force)
+    load = Load("inner_pressure", idx, force)
     model.loads.append(load)
     return load
 

@@ -18,11 +18,9 @@ import time
 
 import numpy as np
 
-from ..case.solid import Case, builtin_case_dict
-from ..solid.material import ElasticSolid
-from ..solid.model import SolidOptions
-from ..solid.results import stress
-from ..solid.simulation import Simulation
+from ..case import Case
+from ..solid import ElasticSolid, Simulation, SolidOptions, stress
+from .cases import data as builtin_case_dict
 from .report import CaseResult
 
 MODES = ("3d", "strain", "stress")

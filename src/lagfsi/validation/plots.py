@@ -46,3 +46,26 @@ def bar_chart(
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
     return save_figure(fig, path)
+
+
+def summary_figure(results: list[CaseResult], path: str) -> str:
+    """One picture of a validation run: every judged quantity's error over its target (a bar
+    below 1 passes), by case, on a log scale; returns the PNG's path."""
+    rows = [(r.case, name, q) for r in results for name, q in r.quantities.items()
+            if q.tolerance is not None]  # fmt: skip
+    fig, ax = plt.subplots(figsize=(8, 0.8 + 0.28 * max(len(rows), 1)))
+    if rows:
+        ratio = [max(q.rel_error / q.tolerance, 1e-6) if q.tolerance else 1e-6
+                 for _, _, q in rows]  # fmt: skip
+        colours = ["tab:green" if q.passed else "tab:red" for _, _, q in rows]
+        y = range(len(rows))
+        ax.barh(list(y), ratio, color=colours)
+        ax.set_yticks(list(y), [f"{c}: {n}" for c, n, _ in rows], fontsize=7)
+        ax.invert_yaxis()
+        ax.set_xscale("log")
+        ax.axvline(1.0, color="k", lw=1)
+    n_pass = sum(q.passed for _, _, q in rows)
+    ax.set_xlabel("relative error / target (below 1: pass)")
+    ax.set_title(f"lagfsi validation: {n_pass} of {len(rows)} judged quantities pass "
+                 f"({len(results)} cases)", fontsize=10)  # fmt: skip
+    return save_figure(fig, path)

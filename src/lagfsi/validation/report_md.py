@@ -10,16 +10,21 @@ from ..io import write_text_atomic
 from .report import CaseResult, format_table
 
 
-def write_report(results: list[CaseResult], folder: str) -> str:
-    """Write ``report.md`` and ``report.html`` into ``folder``; returns the Markdown path."""
+def write_report(results: list[CaseResult], folder: str, summary: str | None = None) -> str:
+    """Write ``report.md`` and ``report.html`` into ``folder`` (``summary``: the summary
+    picture's path, shown first); returns the Markdown path."""
     os.makedirs(folder, exist_ok=True)
     parts = [
         "# lagfsi validation report",
         "",
-        "Every quantity is compared with its analytical reference (validation.md); "
-        "'info' rows are reported, not judged. Rows named `paper.*` hold the seed paper's "
-        "own figures against the correct reference.",
+        "Every quantity is compared with its analytical reference (docs/validation.md in the "
+        "lagfsi repository); 'info' rows are reported, not judged. Rows named `paper.*` hold "
+        "the seed paper's own figures against the correct reference.",
         "",
+    ]
+    if summary is not None:
+        parts += [f"![summary]({os.path.relpath(summary, folder)})", ""]
+    parts += [
         "| case | pass | wall time [s] |",
         "|---|---|---|",
     ]

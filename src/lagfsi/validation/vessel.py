@@ -38,14 +38,10 @@ import time
 
 import numpy as np
 
-from ..core.geometry import Disk
-from ..fluid.liquid import WATER
-from ..fluid.model import FluidBuilder
-from ..fluid.options import FluidOptions
-from ..fluid.packing import pack_fluid_points
-from ..fsi.coupling import CouplingOptions
-from ..fsi.simulation import CoupledSimulation
-from ..solid.model import SolidOptions
+from ..core import Disk
+from ..fluid import WATER, FluidBuilder, FluidOptions, pack_fluid_points
+from ..fsi import CoupledSimulation, CouplingOptions
+from ..solid import SolidOptions
 from .lame import (
     PAPER_DX,
     PAPER_N_INNER,

@@ -1,0 +1,96 @@
+"""A fluid case's run: its simulation (with an optional settling drag first), series (kinetic
+energy, mass, peak speed, density and pressure ranges) and frames (``particles.pvd``:
+velocity, density, pressure, kind, id)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..fluid import FluidModel, FluidState, time_step_limits
+from ..io import VtkSeries, pad3
+from .common import PhysicsRun
+
+
+def fluid_frame(
+    model: FluidModel, state: FluidState, walls: bool = True
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Positions [m] and fields of a frame: the fluid rows in builder order, then the wall rows
+    if ``walls`` (docs/outputs.md)."""
+    f = state.fluid_fields()
+    nf, nw = model.n_fluid, (model.n_wall if walls else 0)
+    sl = slice(nf, nf + nw)
+    return np.concatenate([f["x"], state.x[sl]]), {
+        "velocity": pad3(np.concatenate([f["v"], state.v[sl]])),
+        "density": np.concatenate([f["rho"], state.rho[sl]]),
+        "pressure": np.concatenate([f["p"], state.p[sl]]),
+        "kind": np.concatenate([np.zeros(nf, np.int32), np.ones(nw, np.int32)]),
+        "id": np.concatenate([np.arange(nf), model.wall_of[:nw]]).astype(np.int32),
+    }
+
+
+class FluidRun(PhysicsRun):
+    """A fluid case: a drag ``damping`` [1/s] until ``damping_time`` [s] first (settling),
+    then the free run to ``steps`` or ``end_time``."""
+
+    physics = "fluid"
+    columns = [
+        "step", "time_s", "dt_s", "kinetic_energy_J", "fluid_mass_kg", "max_speed_m_s",
+        "min_density_kg_m3", "max_density_kg_m3", "min_pressure_Pa", "max_pressure_Pa",
+    ]  # fmt: skip
+
+    def __init__(self, case, out_dir: str, log) -> None:
+        super().__init__(case, out_dir, log)
+        self.sim = case.simulation(log=log.info)
+        s = case.spec.simulation
+        self.phase = "drag" if s.damping > 0 else "free"
+        self.vtk = VtkSeries(out_dir, "particles") if case.spec.output.vtk else None
+        self.limits = time_step_limits(self.sim.model, self.sim.state)
+
+    def goal(self) -> tuple[int | None, float | None]:
+        s = self.case.spec.simulation
+        return s.steps, s.end_time
+
+    def run(self, on_step: Callable[[Any], None], on_check: Callable[[Any], None]) -> str:
+        s, sim = self.case.spec.simulation, self.sim
+        if self.phase == "drag":
+            sim.run(t_end=s.damping_time, damping=s.damping, callback=on_step)
+            self.phase = "free"
+            self.log.info(f"drag of {s.damping:g} 1/s released at t = {sim.t:.6g} s")
+        if s.steps is not None:
+            sim.run(steps=max(s.steps - sim.step, 0), callback=on_step)
+        else:
+            sim.run(t_end=s.end_time, callback=on_step)
+        return "finished"
+
+    def row(self) -> list[float]:
+        sim, st = self.sim, self.sim.state
+        nf = sim.model.n_fluid
+        v, rho, p = st.v[:nf], st.rho[:nf], st.p[:nf]
+        speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v), initial=0.0)))
+        return [st.step, st.t, st.dt, sim.kinetic_energy(), sim.fluid_mass(), speed,
+                float(rho.min()), float(rho.max()), float(p.min()), float(p.max())]  # fmt: skip
+
+    def frames(self) -> None:
+        if self.vtk is not None:
+            st = self.sim.state
+            walls = self.case.spec.output.walls
+            self.vtk.add(st.step, st.t, *fluid_frame(self.sim.model, st, walls))
+
+    def keep_frames_until(self, t: float) -> None:
+        if self.vtk is not None:
+            self.vtk.keep_until(t)
+
+    def describe(self) -> dict[str, Any]:
+        m = self.sim.model
+        return {"fluid_particles": m.n_fluid, "wall_particles": m.n_wall,
+                "dt_limits_s": self.limits, "dt_s": self.sim.dt0,
+                "neighbour_rebuilds": self.sim.nlist.rebuilds}  # fmt: skip
+
+    def extra(self) -> dict[str, float | str]:
+        return {"phase": self.phase}
+
+    def restore_extra(self, extra: dict[str, float | str]) -> None:
+        self.phase = str(extra.get("phase", self.phase))

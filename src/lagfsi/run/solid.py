@@ -1,0 +1,112 @@
+"""A solid case's run: its simulation, series (reactions, probes, rigid-body forces) and
+frames (``particles.pvd``: displacement, velocity, force, stress, von Mises, body)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..io import VtkSeries, pad3
+from ..solid import Model, State, reaction, rigid_reaction, stress, von_mises
+from .common import PhysicsRun
+
+
+def solid_frame(model: Model, state: State) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The current positions [m] and the per-particle fields of a frame (docs/outputs.md)."""
+    sig = stress(model, state)
+    return state.positions(model.X), {
+        "displacement": pad3(state.u),
+        "velocity": pad3(state.v),
+        "force": pad3(state.force),
+        "stress": sig.reshape(-1, 9),
+        "von_mises": von_mises(sig),
+        "body": model.body_of.astype(np.int32),
+        "reference_position": pad3(model.X),
+    }
+
+
+def nearest_particles(X: np.ndarray, probes: list, field: str) -> list[tuple[str, int]]:
+    """(name, index) of the particle nearest each probe's reference point."""
+    out = []
+    for k, p in enumerate(probes):
+        if len(p.point) != X.shape[1]:
+            raise InputError(f"{field}[{k}].point", p.point, f"{X.shape[1]} coordinates in m")
+        out.append((p.name, int(np.argmin(np.sum((X - np.asarray(p.point)) ** 2, axis=1)))))
+    return out
+
+
+class SolidRun(PhysicsRun):
+    """A solid case: dynamic (velocity Verlet) or static (dynamic relaxation)."""
+
+    physics = "solid"
+
+    def __init__(self, case, out_dir: str, log) -> None:
+        super().__init__(case, out_dir, log)
+        self.sim = case.simulation(log=log.info)
+        spec, m = case.spec, self.sim.model
+        self.static = spec.simulation.mode == "static"
+        self.initial_frame = not self.static
+        self.reactions = list(spec.output.reactions)
+        self.probes = nearest_particles(m.X, spec.output.probes, "case.output.probes")
+        axes = "xyz"[: m.dim]
+        self.columns = ["step", "time_s"]
+        self.columns += [f"reaction_{r}_{a}_N" for r in self.reactions for a in axes]
+        self.columns += [f"probe_{n}_u{a}_m" for n, _ in self.probes for a in axes]
+        self.rigid = [rb.name for rb in m.rigid]
+        self.columns += [f"rigid_{r}_force_{a}_N" for r in self.rigid for a in axes]
+        self.vtk = VtkSeries(out_dir, "particles") if spec.output.vtk else None
+        self.info = None
+
+    def total_steps(self) -> int:
+        s = self.case.spec.simulation
+        if s.steps is not None:
+            return s.steps
+        if s.end_time is None:
+            raise InputError(
+                "case.simulation", "no end_time or steps", "end_time [s] or steps for a dynamic run"
+            )
+        return math.ceil(s.end_time / self.sim.dt - 1e-9)
+
+    def goal(self) -> tuple[int | None, float | None]:
+        return (None, None) if self.static else (self.total_steps(), None)
+
+    def run(self, on_step: Callable[[Any], None], on_check: Callable[[Any], None]) -> str:
+        s = self.case.spec.simulation
+        if self.static:
+            self.info = self.sim.solve_static(tol=s.tol, max_iter=s.max_iter, callback=on_check)
+            return "converged" if self.info.converged else "not converged"
+        self.sim.run(steps=max(self.total_steps() - self.sim.step, 0), callback=on_step)
+        return "finished"
+
+    def row(self) -> list[float]:
+        m, st = self.sim.model, self.sim.state
+        row: list[float] = [st.step, st.t]
+        for r in self.reactions:
+            row += reaction(m, st, r).tolist()
+        for _, i in self.probes:
+            row += st.u[i].tolist()
+        for r in self.rigid:  # the force the particles exert on each rigid body
+            row += rigid_reaction(m, st, r).tolist()
+        return row
+
+    def frames(self) -> None:
+        if self.vtk is not None:
+            st = self.sim.state
+            self.vtk.add(st.step, st.t, *solid_frame(self.sim.model, st))
+
+    def keep_frames_until(self, t: float) -> None:
+        if self.vtk is not None:
+            self.vtk.keep_until(t)
+
+    def describe(self) -> dict[str, Any]:
+        m = self.sim.model
+        out: dict[str, Any] = {"particles": m.n, "bonds": int(m.bond_offsets[-1]),
+                               "dt_s": self.sim.dt}  # fmt: skip
+        if self.info is not None:
+            out.update(iterations=self.info.iterations, residual=self.info.residual,
+                       converged=self.info.converged)  # fmt: skip
+        return out
