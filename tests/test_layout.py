@@ -31,7 +31,7 @@ ALLOWED = {
     "validation": {"core", "solid", "fluid", "fsi", "case", "run", "io"},
     "cli": {"core", "solid", "fluid", "fsi", "case", "run", "io", "validation"},
     "errors": set(),
-    "": {"core", "solid", "fluid", "fsi"},  # lagfsi/__init__.py: the public API in one import
+    "": {"core", "solid", "fluid", "fsi", "case", "run"},  # lagfsi/__init__.py: the public API
 }
 MAX_LINES = 550
 

@@ -1,13 +1,19 @@
 """lagfsi: meshless Lagrangian particle mechanics for solids, fluids and their interaction.
 
-The public API in one import::
+The public API of all three physics in one import::
 
     import lagfsi as lf
-    b = lf.ModelBuilder(dim=3, dx=0.0234)
+    b = lf.ModelBuilder(dim=3, dx=0.0234)          # a solid (lagfsi.solid)
     b.add_box("bar", (5, 11, 5), lf.STEEL)
-    ...
     sim = lf.Simulation(b.build())
-    sim.solve_static()
+    water = lf.FluidBuilder(2, 0.01, lf.WATER)      # a fluid (lagfsi.fluid)
+    case = lf.Case.load("my_case.toml")             # a case file (lagfsi.case)
+    lf.run_case(case, "out/my_case")                # run it into a folder (lagfsi.run)
+
+The sub-packages: :mod:`lagfsi.core` (kernels, neighbours, shapes, options),
+:mod:`lagfsi.solid`, :mod:`lagfsi.fluid`, :mod:`lagfsi.fsi` (the coupling),
+:mod:`lagfsi.case` (case files), :mod:`lagfsi.run` (runs into a folder, sweeps),
+:mod:`lagfsi.io` (files) and :mod:`lagfsi.validation` (the validation cases).
 """
 
 import os as _os
@@ -17,9 +23,26 @@ import os as _os
 # little here. Set OMP_WAIT_POLICY yourself (before importing lagfsi) to override.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from .core import Annulus, Box, Disk, Region, all_region, box_region, face_region, slab_region
-from .errors import InputError, SimulationError
-from .solid import (
+from .case import Case  # noqa: E402
+from .core import (  # noqa: E402
+    Annulus,
+    Box,
+    Cylinder,
+    Difference,
+    Disk,
+    Polygon,
+    Region,
+    Union,
+    all_region,
+    box_region,
+    face_region,
+    slab_region,
+)
+from .errors import InputError, SimulationError  # noqa: E402
+from .fluid import WATER, Fluid, FluidBuilder, FluidOptions, FluidSimulation  # noqa: E402
+from .fsi import CoupledSimulation, CouplingOptions  # noqa: E402
+from .run import run_case  # noqa: E402
+from .solid import (  # noqa: E402
     STEEL,
     BodyForce,
     Displacement,
@@ -57,46 +80,20 @@ from .solid import (
 __version__ = "0.1.0"
 
 __all__ = [
-    "Annulus",
-    "BodyForce",
-    "Box",
-    "Disk",
-    "Displacement",
-    "ElasticSolid",
-    "InputError",
-    "Model",
-    "ModelBuilder",
-    "Pressure",
-    "Region",
-    "STEEL",
-    "Simulation",
-    "SimulationError",
-    "SolidOptions",
-    "State",
-    "StaticInfo",
-    "Traction",
-    "Velocity",
-    "all_region",
-    "box_region",
-    "face_region",
-    "fixed",
-    "reaction",
-    "roller",
-    "section_average",
-    "slab_region",
-    "strain",
-    "stress",
-    "von_mises",
-    "Free",
-    "HalfSpace",
-    "ParticleRigid",
-    "Prescribed",
-    "RigidBox",
-    "RigidContact",
-    "RigidCylinder",
-    "RigidDisk",
-    "RigidSphere",
-    "contact_pressure",
-    "rigid_reaction",
-    "strain_energy",
-]
+    # shapes and regions (lagfsi.core)
+    "Annulus", "Box", "Cylinder", "Difference", "Disk", "Polygon", "Region", "Union",
+    "all_region", "box_region", "face_region", "slab_region",
+    # errors
+    "InputError", "SimulationError",
+    # solids (lagfsi.solid)
+    "STEEL", "ElasticSolid", "Model", "ModelBuilder", "SolidOptions", "State", "Simulation",
+    "StaticInfo", "BodyForce", "Displacement", "Pressure", "Traction", "Velocity", "fixed",
+    "roller", "Free", "HalfSpace", "ParticleRigid", "Prescribed", "RigidBox", "RigidContact",
+    "RigidCylinder", "RigidDisk", "RigidSphere", "contact_pressure", "reaction",
+    "rigid_reaction", "section_average", "strain", "strain_energy", "stress", "von_mises",
+    # fluids (lagfsi.fluid) and their coupling (lagfsi.fsi)
+    "WATER", "Fluid", "FluidBuilder", "FluidOptions", "FluidSimulation", "CoupledSimulation",
+    "CouplingOptions",
+    # case files and runs
+    "Case", "run_case",
+]  # fmt: skip
