@@ -1,4 +1,4 @@
-"""The paper's water-filled pressure vessel run to equilibrium (validation.md §5): wall time.
+"""The paper's water-filled pressure vessel run to equilibrium (docs/validation.md §5): wall time.
 
 Target (issue 5): under 2 minutes on 2 cores per run to equilibrium. For each plane and initial
 pressure: the steps to convergence (relative change of p and u(a) below 2e-4 over 500 steps),

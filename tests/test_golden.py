@@ -224,3 +224,14 @@ def test_run_matches_the_golden_checksum(name):
         assert digest(arrays) == GOLDEN["checksums"][name]
     else:  # pragma: no cover - depends on the installed versions
         assert np.allclose(summary(arrays), GOLDEN["summaries"][name], rtol=1e-9, atol=0)
+
+
+if __name__ == "__main__":  # pragma: no cover - `python -m tests.test_golden` rewrites the file
+    golden = {"versions": [numba.__version__, np.__version__], "checksums": {}, "summaries": {}}
+    for name, (kind, text) in RUNS.items():
+        arrays = final_arrays(kind, text)
+        golden["checksums"][name] = digest(arrays)
+        golden["summaries"][name] = summary(arrays)
+    path = pathlib.Path(__file__).parent / "data" / "golden.json"
+    path.write_text(json.dumps(golden, indent=1) + "\n")
+    print(f"wrote {path}")

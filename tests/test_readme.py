@@ -24,4 +24,4 @@ def test_readme_fluid_example_runs():
 def test_readme_fsi_example_runs(capsys):
     exec(compile(BLOCKS[2], "README.md", "exec"), {})
     p = float(capsys.readouterr().out.splitlines()[-1])
-    assert abs(p / 9.1355e6 - 1) < 0.02  # validation.md §5, plane strain at 10 MPa
+    assert abs(p / 9.1355e6 - 1) < 0.02  # docs/validation.md §5, plane strain at 10 MPa

@@ -128,7 +128,20 @@ def cases(copy_to: str | None) -> None:
     help="Write the report (Markdown, HTML, PNG plots) into this folder "
     "(default: validation-report when no CASE is named).",
 )
-def validate(case: str | None, full: bool, json_path: str | None, report_dir: str | None) -> None:
+@click.option(
+    "--results",
+    "results_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the full results table (Markdown, as docs/results.md) to this file.",
+)
+def validate(
+    case: str | None,
+    full: bool,
+    json_path: str | None,
+    report_dir: str | None,
+    results_path: str | None,
+) -> None:
     """Check lagfsi against analytical references and print the table.
 
     Without CASE: the quick start (a few cases, under 2 minutes on 2 cores, with a summary
@@ -143,6 +156,7 @@ def validate(case: str | None, full: bool, json_path: str | None, report_dir: st
         summary_figure,
         write_json_atomic,
         write_report,
+        write_results,
     )
 
     if case is not None and case not in CASES:
@@ -182,6 +196,8 @@ def validate(case: str | None, full: bool, json_path: str | None, report_dir: st
         figure = summary_figure(results, os.path.join(report_dir, "summary.png"))
         path = write_report(results, report_dir, summary=figure)
         click.echo(f"wrote {path} and the picture {figure}", err=True)
+    if results_path and results:
+        click.echo(f"wrote {write_results(results, results_path)}", err=True)
     failed = [r.case for r in results if not r.passed]
     if failed:
         click.echo(f"targets missed in: {', '.join(failed)}", err=True)

@@ -101,3 +101,19 @@ def test_max_move2_is_the_largest_squared_displacement():
     # only the rows of x_built count (the fluid rows of a fluid + wall array)
     x[-1] += 1.0
     assert max_move2(x, x0[:-1]) < 1e-4
+
+
+def test_a_particle_flung_far_away_is_a_simulation_error_not_an_overflow():
+    """Finite but huge positions (a run gone unstable) overflow no integer in the grid: the
+    search says which particle left the domain."""
+    import pytest
+
+    from lagfsi.core import neighbor_csr, neighbor_csr_periodic
+    from lagfsi.errors import SimulationError
+
+    x = np.random.default_rng(0).random((50, 2))
+    x[7] = [1e300, 0.5]
+    with pytest.raises(SimulationError, match="particle 7"):
+        neighbor_csr(x, 0.1)
+    with pytest.raises(SimulationError, match="particle 7"):
+        neighbor_csr_periodic(x, 0.1, lower=[0.0, 0.0], period=[0.0, 1.0])

@@ -2,7 +2,7 @@
 
 References: Newton's third law (total momentum of fluid + solid constant to round-off), the
 resultant of a uniform pressure on a circle (p times the chord), mass conservation of the
-water in the deformed vessel (validation.md §5), and the paper's vessel against §5.
+water in the deformed vessel (docs/validation.md §5), and the paper's vessel against §5.
 """
 
 from __future__ import annotations

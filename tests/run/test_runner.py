@@ -145,3 +145,13 @@ def test_validate_report_writes_markdown(tmp_path):
     assert res.exit_code == 0, res.output
     md = (tmp_path / "report.md").read_text()
     assert "| shear | tau |" in md and "paper.tau" in md
+
+
+def test_output_files_respect_the_umask(tmp_path):
+    import os
+
+    from lagfsi.io.atomic import UMASK, write_text_atomic
+
+    target = tmp_path / "f.txt"
+    write_text_atomic(str(target), "x")
+    assert os.stat(target).st_mode & 0o777 == 0o666 & ~UMASK

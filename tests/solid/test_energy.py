@@ -41,7 +41,7 @@ def test_undamped_cantilever_keeps_its_energy_over_20_periods():
     s.v[:, 1] = 0.5 * (m.X[:, 0] / L) ** 2 * sim.free[:, 1]
     sim.forces(s)
     e0 = strain_energy(m, s) + 0.5 * np.sum(m.mass[:, None] * s.v**2)
-    # Euler-Bernoulli plane-strain first mode (validation.md §6): omega = (kL)^2 sqrt(E' H^2/(12 rho)) / L^2
+    # Euler-Bernoulli plane-strain first mode (docs/validation.md §6): omega = (kL)^2 sqrt(E' H^2/(12 rho)) / L^2
     E_ps = lf.STEEL.E / (1 - lf.STEEL.nu**2)
     period = 2 * np.pi * L**2 / (1.875104**2 * np.sqrt(E_ps * H**2 / (12 * lf.STEEL.rho)))
     chunk = int(period / sim.dt / 4)

@@ -1,4 +1,4 @@
-"""Fast, coarse versions of the fluid cases (validation.md §7) against their references.
+"""Fast, coarse versions of the fluid cases (docs/validation.md §7) against their references.
 
 The references are computed in lagfsi.validation.fluid from the formulas (hydrostatics,
 Morris's series) or are Martin & Moyce's data; the tolerances are the issue's targets unless a
@@ -29,7 +29,7 @@ def test_cases_are_registered():
 
 
 def test_reference_formulas():
-    """The series reproduces Morris et al.'s centreline values (validation.md §7), and the
+    """The series reproduces Morris et al.'s centreline values (docs/validation.md §7), and the
     compressible hydrostatic column tends to rho0 g (H - y) for a stiff fluid."""
     ratios = [float(poiseuille_velocity(5e-4, t)) / 2.5e-5 for t in (0.0225, 0.045, 0.1125, 0.225)]
     assert ratios == pytest.approx([0.1786, 0.3388, 0.6600, 0.8880], abs=6e-5)
@@ -85,7 +85,7 @@ def dam(tmp_path_factory):
 
 
 def test_dambreak_front_runs_ahead_of_martin_moyce_by_a_bounded_amount(dam):
-    """Inviscid WCSPH with an instant gate runs ahead of the experiment (validation.md §7:
+    """Inviscid WCSPH with an instant gate runs ahead of the experiment (docs/validation.md §7:
     'WCSPH runs slightly ahead'); measured +7 % to +15 % here. This guard fails if the front
     lags the data or races more than 20 % ahead."""
     k = int(np.sum(MARTIN_MOYCE_T <= 3.0))

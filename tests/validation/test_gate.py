@@ -1,4 +1,4 @@
-"""Dam break on an elastic gate (validation.md §8): set-up, t = 0 load, a short coarse run.
+"""Dam break on an elastic gate (docs/validation.md §8): set-up, t = 0 load, a short coarse run.
 
 References: the hydrostatic resultant on the gate's wetted span, F = rho0 g (H y_top -
 y_top^2 / 2) per metre of depth; the inextensible cantilever's kinematics, a tip that swings

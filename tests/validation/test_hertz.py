@@ -1,4 +1,4 @@
-"""Hertz contact (validation.md §3): the formulas, the finite-element reference for the finite
+"""Hertz contact (docs/validation.md §3): the formulas, the finite-element reference for the finite
 plate, and fast versions of the `hertz` and `hertz3d` cases with their own tolerances (the
 full resolved case is benchmarks/hertz_resolved.py)."""
 
@@ -27,7 +27,7 @@ ES = e_star(STEEL)
 
 # -- formulas -----------------------------------------------------------------------------------
 def test_e_star_and_the_2d_formulas():
-    assert ES == pytest.approx(227.4725e9, rel=1e-6)  # validation.md
+    assert ES == pytest.approx(227.4725e9, rel=1e-6)  # docs/validation.md
     a, p0 = hertz_2d(3e6, 2.0, ES)
     assert p0 == pytest.approx(math.sqrt(3e6 * ES / (math.pi * 2.0)))  # = sqrt(P E*/(pi R))
     assert p0 == pytest.approx(a * ES / (2 * 2.0))  # = a E*/(2R)
@@ -37,7 +37,7 @@ def test_e_star_and_the_2d_formulas():
 
 
 def test_the_papers_recipe_and_its_figures():
-    """validation.md: the recipe gives 0.580-0.796 GPa, P = pi a p0/2 = 9.3-17.5 MN/m, and the
+    """docs/validation.md: the recipe gives 0.580-0.796 GPa, P = pi a p0/2 = 9.3-17.5 MN/m, and the
     paper's 7.3-10 GPa are 4 pi times larger; a = 10-14 mm is smaller than one particle."""
     lo, hi = paper_recipe(26e-6, 2.0, ES), paper_recipe(49e-6, 2.0, ES)
     assert lo[1] == pytest.approx(0.580e9, rel=2e-3) and hi[1] == pytest.approx(0.796e9, rel=2e-3)
@@ -102,7 +102,7 @@ def test_half_plane_field_gives_johnsons_stresses_on_the_axis():
 def test_half_plane_field_surface_and_approach():
     """Outside the contact the surface moves toward the load by (1 - 2nu)(1 + nu) P/(2E)
     (Johnson eq. 2.21); the approach between the surface centre and the axis point at depth h
-    is the log formula of validation.md §3 (to O(a^2/h^2) and the quadrature of the log)."""
+    is the log formula of docs/validation.md §3 (to O(a^2/h^2) and the quadrature of the log)."""
     P = 3e6
     a, _ = hertz_2d(P, 2.0, ES)
     nu = STEEL.nu

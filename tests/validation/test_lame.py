@@ -1,4 +1,4 @@
-"""The Lamé ring and the water-filled vessel (validation.md §4–5): the formulas against the
+"""The Lamé ring and the water-filled vessel (docs/validation.md §4–5): the formulas against the
 printed reference numbers and against independent properties (equilibrium, Hooke's law and
 compatibility, boundary values, a 50-digit root), the paper's vessel geometry in both layouts
 (lattice and polar), the arc-share pressure load, the particle ring against Lamé (polar: judged;
@@ -40,7 +40,7 @@ def assert_printed(value: float, text: str) -> None:
     assert abs(Decimal(float(value)) - ref) <= half_unit * (1 + Decimal("1e-9")), (value, text)
 
 
-# --- the formulas against validation.md §4 ---------------------------------------------------
+# --- the formulas against docs/validation.md §4 ---------------------------------------------------
 
 
 @pytest.mark.parametrize("plane", ["strain", "stress"])
@@ -112,7 +112,7 @@ def test_compliance_is_u_a_per_pascal():
         assert c == pytest.approx(lame(A, A, B, 10e6, E, NU, plane)["u"] / 10e6, rel=1e-14)
 
 
-# --- the vessel's equilibrium against validation.md §5 ---------------------------------------
+# --- the vessel's equilibrium against docs/validation.md §5 ---------------------------------------
 
 
 @pytest.mark.parametrize(
@@ -133,7 +133,7 @@ def test_vessel_table(plane, p0, p, ratio, u_a):
 
 def _root_50_digits(p0: float, c: float) -> Decimal:
     """The root of p = K[(1 + p0/K)(a/(a + c p))^2 - 1] by bisection in 50-digit decimals,
-    the equation as written (validation.md §5)."""
+    the equation as written (docs/validation.md §5)."""
     with localcontext() as ctx:
         ctx.prec = 50
         a, k, q0, cc = Decimal(A), Decimal(K_WATER), Decimal(p0), Decimal(c)
@@ -373,7 +373,7 @@ def test_ring_loaded_with_the_existing_pressure_condition_is_off():
     assert abs(resultant / (A * math.sqrt(2)) - 1) > 0.05
 
 
-# --- the particle ring under internal pressure (validation.md §4) ----------------------------
+# --- the particle ring under internal pressure (docs/validation.md §4) ----------------------------
 
 
 @functools.cache

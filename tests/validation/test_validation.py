@@ -1,4 +1,4 @@
-"""The paper's solid cases against their analytical references (validation.md §1–2).
+"""The paper's solid cases against their analytical references (docs/validation.md §1–2).
 
 Each judged quantity of each case is its own test, failing when its target is missed.
 """

@@ -34,7 +34,7 @@ def _check_grid(x: Array, shape: Array, cell: float) -> None:
     as large (within 4x) and the whole grid is under MAX_SPARSE_CELLS, the body is just sparse.
     """
     n = x.shape[0]
-    cells = float(np.prod(shape.astype(float)))
+    cells = float(np.prod(shape.astype(float)))  # (3,) cells per axis, as floats
     if cells <= MAX_CELLS_PER_PARTICLE * n + 4096:
         return
     if n >= 1000 and cells <= MAX_SPARSE_CELLS:
@@ -63,10 +63,10 @@ def _cell_grid(x: Array, cell: float) -> tuple[Array, Array, Array]:
     lo = np.zeros(3)
     lo[:dim] = x.min(axis=0)
     span = x.max(axis=0) - lo[:dim]
-    shape = np.ones(3, np.int64)
-    shape[:dim] = np.floor(span / cell).astype(np.int64) + 1
-    _check_grid(x, shape, cell)
-    return lo, np.full(3, float(cell)), shape
+    shape = np.ones(3)
+    shape[:dim] = np.floor(span / cell) + 1.0
+    _check_grid(x, shape, cell)  # in floats: a particle flung far away overflows no integer
+    return lo, np.full(3, float(cell)), shape.astype(np.int64)
 
 
 @nb.njit(cache=True, inline="always")
@@ -250,7 +250,7 @@ def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
         )
     dim = x.shape[1]
     xw = x.copy()
-    shape = np.ones(3, np.int64)
+    shape = np.ones(3)
     lo = np.zeros(3)
     cell = np.full(3, float(radius))
     for a in range(dim):
@@ -266,9 +266,9 @@ def _periodic_grid(x: Array, radius: float, lower: Array, period: Array):
             lo[a], cell[a], shape[a] = lower[a], period[a] / n_cells, n_cells
         else:
             lo[a] = x[:, a].min()
-            shape[a] = int(np.floor((x[:, a].max() - lo[a]) / radius)) + 1
-    _check_grid(xw, shape, radius)
-    return lo, cell, shape, np.ascontiguousarray(xw)
+            shape[a] = np.floor((x[:, a].max() - lo[a]) / radius) + 1.0
+    _check_grid(xw, shape, radius)  # in floats, as in _cell_grid
+    return lo, cell, shape.astype(np.int64), np.ascontiguousarray(xw)
 
 
 @nb.njit(cache=True)

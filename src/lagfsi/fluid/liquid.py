@@ -96,7 +96,7 @@ class Fluid(Options):
         return self.c0
 
 
-#: Water with its real bulk modulus (validation.md): rho0 = 1000 kg/m^3, K = 2.15 GPa
+#: Water with its real bulk modulus (docs/validation.md): rho0 = 1000 kg/m^3, K = 2.15 GPa
 #: (c0 = 1466 m/s), nu = 1e-6 m^2/s.
 WATER = Fluid(rho0=1000.0, K=2.15e9, nu=1e-6, name="water")
 

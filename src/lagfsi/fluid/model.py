@@ -3,7 +3,7 @@
 A :class:`FluidModel` holds what does not change (masses, h, kernel, EOS, wall particles and
 their shapes, gravity, the periodic box); a :class:`FluidState` what does (positions,
 velocities, densities, pressures, rates). :class:`FluidBuilder` makes the model from
-:mod:`lagfsi.geometry` shapes. Running them is :mod:`lagfsi.fluid_sim`.
+:mod:`lagfsi.core.geometry` shapes. Running them is :mod:`lagfsi.fluid.simulation`.
 
 Particle order: fluid particles first (rows 0..n_fluid-1, re-sorted by cell at every
 neighbour-list rebuild; ``state.ids`` keeps each one's original number), then the wall

@@ -2,7 +2,7 @@
 before a run, walls held where they are.
 
 Why. Under a uniform pressure p and density rho, the WCSPH momentum equation of
-:mod:`lagfsi.fluid`, -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij, gives fluid particle i
+:mod:`lagfsi.fluid.sph`, -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij, gives fluid particle i
 the acceleration -(2p/rho) g_i with the kernel-gradient moment
 
     g_i = sum_j V_j grad_i W(x_i - x_j, h)        [1/m],

@@ -25,7 +25,7 @@ momentum     dv_i/dt = - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij      
              quadratic profile 1.5 % low with Wendland C2 at h = 1.5 dx; 0.001 h^2: 0.4 %).
              The paper's eq. 8 writes p/rho where the momentum-conserving form has p/rho^2.
 density sum  rho_i = sum_j m_j W_ij (j = i included), the option to the continuity equation.
-EOS          linear or Tait, p(rho) (:mod:`lagfsi.fluid`).
+EOS          linear or Tait, p(rho) (:mod:`lagfsi.fluid.liquid`).
 
 All kernels are gather loops over CSR rows whose entries are sorted ascending, so that fluid
 neighbours (indices < n_fluid) come before wall ones; each particle writes only its own slot.
@@ -178,7 +178,7 @@ def rates_kernel(
 ):
     """The rates pass for one scheme, all its choices compile-time constants (module docstring):
 
-    ``dim`` 2 or 3; ``periodic`` any period > 0; ``kind`` the kernel (lagfsi.kernels.KERNELS);
+    ``dim`` 2 or 3; ``periodic`` any period > 0; ``kind`` the kernel (lagfsi.core.kernels.KERNELS);
     ``continuity`` False leaves drhodt at zero (density by summation); ``diffusion`` NO_DIFFUSION,
     MOLTENI or ANTUONO (this one reads ``grad_rho``); ``artificial`` / ``laminar`` the Monaghan /
     Morris viscosity; ``walls_in_sph`` False leaves wall rows out entirely (Lennard-Jones walls);

@@ -98,7 +98,7 @@ class VerletList:
 
 def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
     """Stable order of the fluid rows by the linear id of their cell (the same grid as
-    :func:`~lagfsi.neighbors.neighbor_csr`), so that neighbour rows come out nearly sorted."""
+    :func:`~lagfsi.core.neighbors.neighbor_csr`), so that neighbour rows come out nearly sorted."""
     lo = x_all.min(axis=0)
     c = np.floor((xf - lo) / cell).astype(np.int64)
     span = np.floor((x_all.max(axis=0) - lo) / cell).astype(np.int64) + 1
@@ -110,7 +110,7 @@ def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
 
 def check_leaks(model: FluidModel, state: FluidState) -> None:
     """Raise SimulationError naming where and when if a fluid particle is more than dx/2 inside a
-    wall (see :func:`~lagfsi.walls.find_leaks`)."""
+    wall (see :func:`~lagfsi.fluid.walls.find_leaks`)."""
     if not model.wall_shapes:
         return
     idx, which = find_leaks(state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
@@ -218,7 +218,7 @@ def _extremes(v, a, rho, nf):
 
 
 def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:
-    """The WCSPH step limits [s] at the current state (validation.md §9):
+    """The WCSPH step limits [s] at the current state (docs/validation.md §9):
 
     acoustic cfl h / (c_max + |v|max), viscous 0.125 h^2 / nu (laminar only),
     force 0.25 sqrt(h / |a|max); ``dt`` their minimum.

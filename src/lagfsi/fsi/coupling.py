@@ -8,7 +8,7 @@ and its exact opposite, so the total momentum of fluid plus solid is conserved t
 J. Comput. Phys. 429:110028). Each takes the pressure extrapolated from the fluid around it,
 p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf] / sum_f W_wf (a_w its own
 acceleration), a density rho(p_w) from the EOS and a fluid-like mass rho0 dx^dim, and enters
-the fluid's continuity and momentum sums (:mod:`lagfsi.fluid`). The force on solid particle w
+the fluid's continuity and momentum sums (:mod:`lagfsi.fluid.sph`). The force on solid particle w
 is the opposite of what it exerts on its fluid neighbours f,
 
     F_w = + sum_f m_f m_w [(p_f/rho_f^2 + p_w/rho_w^2) + Pi_fw] grad_f W_fw   (- viscous),
@@ -122,7 +122,7 @@ def wall_reaction(
     out,
 ):
     """Force [N] on the wall rows ``first``..N-1 from their fluid neighbours (rows < nf): the
-    negative of the wall terms of :func:`lagfsi.sph.rates_kernel`, pair by pair, with
+    negative of the wall terms of :func:`lagfsi.fluid.sph.rates_kernel`, pair by pair, with
     the same arithmetic (x_fw from ``separation`` at the fluid row), so that the sum over the
     interface cancels the fluid's to round-off. ``out`` (N - first, dim).
 

@@ -1,8 +1,9 @@
 """Fluid–structure interaction runs: an SPH fluid and a bonded solid, coupled two-way.
 
-The interface forces are in :mod:`lagfsi.coupling`; this module orders the step and runs it.
+The interface forces are in :mod:`lagfsi.fsi.coupling`; this module orders the step and runs it
+(the run loop: :class:`~lagfsi.core.stepping.Stepper`).
 
-**Multi-rate step.** Steel's P-wave (5958 m/s) is 4x real water's sound speed and far faster
+**Multi-rate step.** Steel's P-wave (5977 m/s) is 4x real water's sound speed and far faster
 than an artificial one, so the solid takes k sub-steps of dt/k inside each fluid step dt
 (k = ceil(dt / dt_solid), dt_solid = solid_safety dx / c_P). One coupled step, in this order:
 
@@ -19,16 +20,11 @@ than an artificial one, so the solid takes k sub-steps of dt/k inside each fluid
        dt ((F^n + F^{n+1})/2 - F^n) / m_s
 
 Over a step the fluid receives the interface impulse dt (F^n + F^{n+1})/2 (trapezoidal: the
-time-averaged exchange) and the solid exactly the opposite, so the total momentum is conserved to
-round-off (tested). Holding the force over the sub-cycle, rather than giving it to the solid as
-two half kicks (impulse r-RESPA, Tuckerman, Berne & Martyna 1992, J. Chem. Phys. 97:1990), matters:
-with kicks every fluid step, steel's fastest modes (omega_max dt ~ pi at k = 6) are driven at
-resonance, and the vessel under a light drag (300 1/s) blew up after ~8000 steps; with the held
-force and the small correction impulse it runs steadily (10,000 undamped steps, kinetic energy
-bounded). Ramping the held force with the last step's slope (no jump between steps) was tried:
-it lowers the gate's high-frequency jitter by a third but, with the wall acceleration in the
-extrapolation, the undamped vessel then leaks after ~930 steps. Both steps are printed at the
-start.
+time-averaged exchange) and the solid exactly the opposite, so the total momentum is conserved
+to round-off (tested). The force is held over the sub-cycle rather than given to the solid as
+two half kicks per fluid step (impulse r-RESPA, Tuckerman, Berne & Martyna 1992, J. Chem.
+Phys. 97:1990), which drives steel's fastest modes at resonance (omega_max dt ~ pi at k = 6);
+docs/design-notes.md has the measurements. Both steps are printed at the start.
 
 A run that goes unstable or leaks (a fluid particle inside a solid particle's cube, inside a
 fixed wall, or outside the declared container) stops with a SimulationError saying where and
@@ -106,8 +102,8 @@ class _CoupledList(VerletList):
 class CoupledSimulation(Stepper):
     """A solid model and a fluid model, coupled (module docstring).
 
-    ``solid``: a :class:`~lagfsi.model.Model` (2-D or 3-D, the same dx as the fluid);
-    ``fluid``: a :class:`~lagfsi.fluid_model.FluidModel` (its own fixed walls allowed; for the
+    ``solid``: a :class:`~lagfsi.solid.model.Model` (2-D or 3-D, the same dx as the fluid);
+    ``fluid``: a :class:`~lagfsi.fluid.model.FluidModel` (its own fixed walls allowed; for the
     "repulsive" method they must be Lennard-Jones walls or none, since the solid is then not in
     the fluid's sums either). ``dt`` [s]: a fixed fluid step (refused above the fluid's limits);
     default the fluid's limits at the start. ``log``: progress lines (print; None for silence).

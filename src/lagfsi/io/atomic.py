@@ -1,4 +1,5 @@
-"""Atomic file replacement: write to a temporary sibling, fsync, rename."""
+"""Atomic file replacement: write to a temporary sibling, fsync, rename. The file gets the
+permissions a plain ``open(path, "w")`` would give it (0666 less the umask)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,16 @@ import contextlib
 import os
 import tempfile
 from collections.abc import Iterator
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+#: The process's umask, read once (os.umask can only be read by setting it).
+UMASK = _umask()
 
 
 @contextlib.contextmanager
@@ -19,6 +30,7 @@ def atomic_path(path: str, suffix: str = "") -> Iterator[str]:
     os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-", suffix=suffix)
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~UMASK)  # mkstemp makes it 0600
     try:
         yield tmp
         with open(tmp, "rb+") as fh:

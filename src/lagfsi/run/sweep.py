@@ -3,7 +3,7 @@
 ``sweep(case_file, settings={"simulation.dx": [0.01, 0.005]}, out_dir="out/sweep")`` runs the
 product of the values (or the rows of a CSV table) on a Dask ``LocalCluster`` sized to the
 machine, or on an existing cluster (``scheduler="tcp://host:8786"``). Each run writes its own
-output folder ``run_NNNN`` (see :mod:`lagfsi.runner`); the sweep writes ``results.csv`` and
+output folder ``run_NNNN`` (see :mod:`lagfsi.run`); the sweep writes ``results.csv`` and
 ``results.json`` (parameters, the run's summary numbers, wall time, status) after every
 finished run, atomically. A run that raises is recorded as failed and the sweep goes on; a run
 whose worker dies is retried once on another worker; an interrupted sweep resumed with
@@ -31,7 +31,7 @@ from ..case import Case
 from ..errors import InputError
 from ..io import write_text_atomic
 
-log = logging.getLogger("lagfsi.sweep")
+log = logging.getLogger("lagfsi.run.sweep")
 DONE = ("finished", "converged")
 
 

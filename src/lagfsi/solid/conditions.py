@@ -1,7 +1,7 @@
 """Boundary conditions by region: prescribed displacement or velocity (fixed and roller are
 special cases), surface traction or pressure, and body force.
 
-A user writes the conditions against :class:`~lagfsi.geometry.Region` objects; the model
+A user writes the conditions against :class:`~lagfsi.core.geometry.Region` objects; the model
 resolves each to particle indices once (:func:`resolve`), and the integrator applies the
 resolved arrays each step. Units: displacement [m], velocity [m/s], traction and pressure [Pa],
 acceleration [m/s^2], time [s].

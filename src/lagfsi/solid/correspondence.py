@@ -24,7 +24,7 @@ S = lambda tr(E) I + 2 G E, P = F S: Hooke's law at small strain, objective unde
 so the forces conserve angular momentum. "linear": eps = sym(F) - I,
 sigma = lambda tr(eps) I + 2 G eps, P = sigma: exact Hooke, small rotations only.
 
-The paper-literal *pair-bond* model (central springs) is in :mod:`lagfsi.pair_bond`.
+The paper-literal *pair-bond* model (central springs) is in :mod:`lagfsi.solid.pair_bond`.
 
 All kernels gather: particle i writes only row i, and each pair term is computed with the
 same operations in both rows (bitwise f_ij = -f_ji). Units: X, u [m], V [m^3 or m^2 t],
@@ -306,7 +306,7 @@ def add_viscous_stress(H, Hdot, Kinv, lam, G, eta, A):
     """A_i += P_v,i K_i^-1 with the Kelvin–Voigt stress of the rate of deformation:
     l = Fdot F^-1 (F = I + H, Fdot = Hdot the kernel-corrected gradient of v [1/s]),
     D = sym(l), sigma_v = eta (lam tr(D) I + 2 G D) [Pa], P_v = J sigma_v F^-T = sigma_v cof(F);
-    eta [s] (lagfsi.model.SolidOptions.viscosity). Objective: a rigid rotation (l skew) has no
+    eta [s] (lagfsi.solid.model.SolidOptions.viscosity). Objective: a rigid rotation (l skew) has no
     stress, at any finite rotation. Scalars only (F is padded to 3 x 3 with F_zz = 1 in 2-D)."""
     n, dim = H.shape[0], H.shape[1]
     three = dim == 3

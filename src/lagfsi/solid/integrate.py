@@ -20,7 +20,7 @@ agree on the bar cases (same iteration counts), but with a stiff contact penalty
 pressed by a rigid body has a large local stiffness *and* the largest u, so the u-weighted
 estimate overdamps the slow modes (Hertz plate, 100 x 50: 36,000 iterations against 2,000).
 
-Stable step (validation.md §9): the solid alone has omega_max <= 2 c_P / dx (measured, see
+Stable step (docs/validation.md §9): the solid alone has omega_max <= 2 c_P / dx (measured, see
 MAX_COURANT); a rigid contact spring k_c on a particle of mass m adds at most k_c / m to
 omega^2 (a diagonal stiffness), so dt = safety * 2 / sqrt((2 (c_P + |v|) / dx)^2 + k_c / m),
 which is safety * dx / (c_P + |v|) without rigid bodies.
@@ -64,7 +64,7 @@ def contact_omega2(model: Model) -> float:
 def stable_time_step(model: Model, safety: float = DEFAULT_SAFETY, max_speed: float = 0.0) -> float:
     """dt = safety * 2 / sqrt((2 (c_P + |v|max) / dx)^2 + omega_c^2) [s] (module docstring).
 
-    c_P = sqrt((lambda + 2G)/rho) of the fastest material (validation.md §9: the P-wave, not
+    c_P = sqrt((lambda + 2G)/rho) of the fastest material (docs/validation.md §9: the P-wave, not
     sqrt(E/rho), is the fastest wave); omega_c^2 = max k_c / m of the rigid contacts (0 if
     none, and then dt = safety * dx / (c_P + |v|max)).
     """

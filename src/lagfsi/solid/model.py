@@ -3,7 +3,7 @@
 Bodies (particles on a lattice, their materials), reference positions, masses, the contact
 matrix (bond families), the kernel correction, and the resolved boundary conditions. Built
 once by :class:`ModelBuilder`; the state that changes each step lives in
-:mod:`lagfsi.state`. Shapes: N particles, dim 2 or 3. SI units.
+:mod:`lagfsi.solid.state`. Shapes: N particles, dim 2 or 3. SI units.
 
 2-D models are plane strain (default) or plane stress, per unit depth unless a
 ``thickness`` [m] is given: a particle's volume is dx^2 * thickness and forces are per that
@@ -144,7 +144,7 @@ class Model:
     # (N, dim) [m/s^2] body-force acceleration; (0, dim) when no BodyForce is given
     body_accel: Array = field(default_factory=lambda: np.zeros((0, 0)))
     regions: dict[str, Array] = field(default_factory=dict)
-    rigid: list[rb.RigidBody] = field(default_factory=list)  # rigid bodies (lagfsi.rigid)
+    rigid: list[rb.RigidBody] = field(default_factory=list)  # rigid bodies (lagfsi.solid.rigid)
 
     @property
     def face_bond2(self) -> float:
@@ -162,7 +162,7 @@ class Model:
 
     @property
     def contact_stiffness(self) -> Array:
-        """Per-particle contact penalty k_i [N/m] (see :mod:`lagfsi.contact`)."""
+        """Per-particle contact penalty k_i [N/m] (see :mod:`lagfsi.solid.contact`)."""
         return (
             self.options.contact_stiffness
             * self.p_modulus
@@ -281,7 +281,7 @@ class ModelBuilder:
         motion: rb.Prescribed | rb.Free | None = None,
         contact: rb.RigidContact | None = None,
     ) -> ModelBuilder:
-        """A rigid body (:mod:`lagfsi.rigid`): ``shape`` (RigidDisk, RigidSphere, RigidCylinder,
+        """A rigid body (:mod:`lagfsi.solid.rigid`): ``shape`` (RigidDisk, RigidSphere, RigidCylinder,
         HalfSpace, RigidBox, ParticleRigid), ``motion`` (Prescribed, default: held in place; or
         Free) and ``contact`` options (RigidContact: penalty stiffness, friction)."""
         taken = [b.name for b in self.bodies] + [r[0] for r in self.rigid_specs]

@@ -2,7 +2,7 @@
 
 f_i = sum_j V_i V_j c w_ij s_ij x_ij/|x_ij|, stretch s_ij = |x_ij|/|X_ij| - 1. Central forces
 obey the Cauchy relation lambda = G, so nu is pinned (1/4 in 3-D and plane strain, 1/3 in plane
-stress; validation.md §1) whatever c; c is calibrated so the model's E matches the material's.
+stress; docs/validation.md §1) whatever c; c is calibrated so the model's E matches the material's.
 
 All kernels gather: particle i writes only row i. Units: X, u [m], V [m^3 or m^2 t],
 forces [N], stresses [Pa].

@@ -122,7 +122,7 @@ def section_average(
 
 def strain_energy(model: Model, state: State) -> float:
     """Stored energy [J] of the correspondence model: sum_i V_i psi(F_i) plus the hourglass
-    energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid), whose negative
+    energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid.correspondence), whose negative
     gradient the internal forces are. psi = lambda/2 tr(E)^2 + G E:E with E the Green strain
     (St Venant-Kirchhoff) or the small strain ("linear")."""
     from ..core import CUBIC_SPLINE, kernel_w_many

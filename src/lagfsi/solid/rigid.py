@@ -2,9 +2,9 @@
 
 A rigid body is a *shape* (what it occupies), a *motion* (how it moves) and *contact* options
 (how it pushes the solid particles). The static description (:class:`RigidBody`) is in the
-:class:`~lagfsi.model.Model`; the evolving pose and the contact outputs are flat arrays of the
-:class:`~lagfsi.state.State` (``rb_x``, ``rb_Q``, ``rb_v``, ``rb_w``, ``rb_force``,
-``rb_torque``, ``f_rigid``). The contact kernel is :func:`lagfsi.contact.rigid_contact_forces`.
+:class:`~lagfsi.solid.model.Model`; the evolving pose and the contact outputs are flat arrays of the
+:class:`~lagfsi.solid.state.State` (``rb_x``, ``rb_Q``, ``rb_v``, ``rb_w``, ``rb_force``,
+``rb_torque``, ``f_rigid``). The contact kernel is :func:`lagfsi.solid.rigid_contact.rigid_contact_forces`.
 
 Frames: each body has a reference point x0 (its centre, or centroid; the centre of mass for a
 free body) and a body frame that coincides with the world frame at t = 0. The pose is the
@@ -200,7 +200,7 @@ class Prescribed:
     """Prescribed translation (the orientation is held).
 
     ``displacement``: the reference point's displacement [m], a vector (reached over
-    ``ramp_time`` [s] by the half-cosine ramp of :func:`lagfsi.boundary.ramp`) or a callable
+    ``ramp_time`` [s] by the half-cosine ramp of :func:`lagfsi.solid.conditions.ramp`) or a callable
     ``d(t) -> (dim,)``. ``velocity``: instead, a velocity [m/s] (vector, ramped the same way,
     or callable ``v(t)``). Neither: the body stays where it is. A static solve holds the body
     at its final displacement (or where it is, for a velocity).

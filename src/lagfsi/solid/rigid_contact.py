@@ -10,7 +10,7 @@ phi >= r_c). Friction (Coulomb, optional): a tangential stick spring xi (Cundall
 1979, Geotechnique 29:47), incremented by the particle's tangential displacement relative to
 the body's material point since the last evaluation, f_t = -k_t xi, capped at mu |f_n| (slip).
 The increment is computed from positions, not velocities, so that a repeated evaluation at
-the same positions changes nothing. Shape codes: lagfsi.rigid (BALL ... PARTICLES).
+the same positions changes nothing. Shape codes: lagfsi.solid.rigid (BALL ... PARTICLES).
 
 All kernels gather: particle i writes only row i. Units SI.
 """
@@ -131,7 +131,7 @@ def rigid_contact_forces(
 
     x (N, dim) particle positions [m]; r_c (N,) half-sizes [m]; k_n (N,) normal penalty [N/m];
     kt_ratio k_t / k_n; mu Coulomb coefficient (0: frictionless, ``slip`` may be empty);
-    kind, p, members, bound: the body's shape (lagfsi.rigid); c (dim,), Q (dim, dim) its pose,
+    kind, p, members, bound: the body's shape (lagfsi.solid.rigid); c (dim,), Q (dim, dim) its pose,
     c_last, Q_last and x_last (N, dim) those of the last evaluation (friction); slip (N, dim)
     the stick springs [m], updated. Writes the force on each particle into f (N, dim) [N] and
     the contact point into pt (N, dim) [m]; returns the number of particles in contact.

@@ -5,7 +5,7 @@ u keeps tiny strains exact in float64), v (N, dim) velocity [m/s], t time [s], s
 The work arrays (deformation gradient, stresses, forces) are recomputed from u each step and
 are kept here so that output and results can read the last evaluation.
 
-Rigid bodies (B of them, :mod:`lagfsi.rigid`): pose rb_x (B, dim) [m] and rb_Q (B, dim, dim),
+Rigid bodies (B of them, :mod:`lagfsi.solid.rigid`): pose rb_x (B, dim) [m] and rb_Q (B, dim, dim),
 velocity rb_v (B, dim) [m/s] and angular velocity rb_w (B, 3) [rad/s] (2-D: z only), the
 contact force the particles exert on each body rb_force (B, dim) [N] (its reaction) and its
 torque about the reference point rb_torque (B, 3) [N m]; the rigid contact force on each
@@ -30,7 +30,7 @@ class State:
     step: int = 0
     H: Array = field(default_factory=lambda: np.zeros((0, 0, 0)))  # (N, dim, dim) grad u = F - I
     # (N, dim, dim) (P + P_hg) K^-1 [Pa/m^2], the stress term of the forces (solid.py); the
-    # stress P itself is not kept (lagfsi.results recomputes it from H)
+    # stress P itself is not kept (lagfsi.solid.results recomputes it from H)
     A: Array = field(default_factory=lambda: np.zeros((0, 0, 0)))
     f_int: Array = field(default_factory=lambda: np.zeros((0, 0)))  # (N, dim) bond forces [N]
     f_contact: Array = field(

@@ -19,7 +19,7 @@ from .hertz_study import hertz_study
 from .patch import patch
 from .plots import summary_figure
 from .report import CaseResult, format_table, write_json_atomic
-from .report_md import write_report
+from .report_md import write_report, write_results
 from .vessel import vessel
 
 CASES: dict[str, Callable[[], CaseResult]] = {
@@ -51,6 +51,7 @@ __all__ = [
     "summary_figure",
     "write_json_atomic",
     "write_report",
+    "write_results",
 ]
 
 

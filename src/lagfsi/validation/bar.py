@@ -1,6 +1,6 @@
 """The paper's bar in tension, compression (seed §4.1) and the block in shear (§4.2).
 
-References (validation.md §1–2): uniaxial stress sigma = E eps, eps = dL/L; reaction E eps A;
+References (docs/validation.md §1–2): uniaxial stress sigma = E eps, eps = dL/L; reaction E eps A;
 lateral contraction from the paper's eq. 12, dd = -d (1 - (1 + dL/L)^(-nu)), inverted for
 nu_eff = -ln(1 + dd/d) / ln(1 + dL/L); shear tau = G gamma, gamma = delta / H.
 

@@ -1,4 +1,4 @@
-"""The WCSPH water cases: hydrostatic tank, dam break, Poiseuille flow (validation.md §7).
+"""The WCSPH water cases: hydrostatic tank, dam break, Poiseuille flow (docs/validation.md §7).
 
 References, computed here:
 
@@ -33,7 +33,7 @@ from .report import CaseResult
 G = 9.81  # m/s^2
 RHO0 = 1000.0  # kg/m^3
 
-#: Martin & Moyce 1952, surge front of a collapsing column (validation.md §7).
+#: Martin & Moyce 1952, surge front of a collapsing column (docs/validation.md §7).
 MARTIN_MOYCE_T = np.array(
     [0.832, 1.219, 1.997, 2.547, 3.345, 4.034, 4.418, 5.091, 5.685, 6.306, 6.822]
 )
@@ -154,7 +154,7 @@ def hydrostatic_run(
 def hydrostatic(
     n: int = 40, walls: tuple[str, ...] = ("adami", "lennard_jones"), out_dir: str | None = None
 ) -> CaseResult:
-    """The tank at rest, with each wall type (validation.md §7); with ``out_dir`` a plot of the
+    """The tank at rest, with each wall type (docs/validation.md §7); with ``out_dir`` a plot of the
     particle pressures against the reference (hydrostatic_pressure.png)."""
     t0 = time.perf_counter()
     res = CaseResult("hydrostatic")
@@ -491,7 +491,7 @@ def poiseuille_run(n: int = 40, t_end: float = 1.0, options: FluidOptions | None
 
 
 def poiseuille(n: int = 40, t_end: float = 1.0, out_dir: str | None = None) -> CaseResult:
-    """Morris, Fox & Zhu's start-up Poiseuille flow (validation.md §7); with ``out_dir`` a
+    """Morris, Fox & Zhu's start-up Poiseuille flow (docs/validation.md §7); with ``out_dir`` a
     plot of the particle velocities against the series (poiseuille_profiles.png)."""
     t0 = time.perf_counter()
     res = CaseResult("poiseuille")

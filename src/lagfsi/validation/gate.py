@@ -1,5 +1,5 @@
 """Dam break on an elastic gate (Antoci, Gallati & Sibilla 2007, Comput. Struct. 85:879;
-validation.md §8): water held behind a rubber gate clamped at the top pushes its free end
+docs/validation.md §8): water held behind a rubber gate clamped at the top pushes its free end
 open; the observable is the gate tip's displacement against time, 0 <= t <= 0.4 s.
 
 Set-up (2-D plane strain, SI units, x to the right, y up; the mirror image of SPHinXsys's
@@ -11,7 +11,7 @@ Set-up (2-D plane strain, SI units, x to the right, y up; the mirror image of SP
   (dry), and a right end wall (the jet along the floor, 0.34 m out at t = 0.17 s, gets there
   at ~0.25 s, after the peak).
 - the gate: 5 mm of rubber (ρ = 1100 kg/m³, E = 7.8 MPa, ν = 0.47: SPHinXsys's parameters,
-  for which validation.md §8 quotes the peak), left face at x = 0.1 m, from the floor up to
+  for which docs/validation.md §8 quotes the peak), left face at x = 0.1 m, from the floor up to
   the clamp. Every gate particle whose centre lies above y = 79 mm is fixed
   (:data:`CLAMP_ROWS` rows of them); at dx = 1.25 mm the free part is 63 rows, 78.75 mm long,
   4 particles thick. Above the clamped rows a fixed wall of the same width (the "holder")
@@ -26,34 +26,21 @@ Set-up (2-D plane strain, SI units, x to the right, y up; the mirror image of SP
 
 Coupling: :class:`~lagfsi.fsi.CoupledSimulation` ("wall" method) with
 wall_acceleration="none": the gate's rows enter the Adami pressure extrapolation with zero
-acceleration instead of the solid's. The term is an explicit feedback: the pressure
-extrapolated to a gate particle d behind the water (d ~ 1-3 dx) falls by ρ_f a_w d as the
-particle accelerates away, which cuts its force, and so its acceleration, one step later; the
-loop gain is of order (ρ_f/ρ_s)(d/dx), about 1 or more for rubber (ρ_s ≈ ρ_f) against 0.13
-times that for steel. With wall_acceleration="solid" the gate blows up within 25 fluid
-steps (tested); with the acceleration averaged over the sub-cycle (SPHinXsys's choice) it
-still leaks at t = 2 ms at dx = 1.25 mm (default fluid options). The term's physical size,
-ρ_f a d with the gate's bulk acceleration a ~ 10 m/s², is ~25 Pa against a ~1000 Pa load.
-
+acceleration, because for a structure as light as the water that explicit feedback runs away
+(its loop gain is of order (ρ_f/ρ_s)(d/dx), about 1 for rubber; docs/design-notes.md).
 Fluid options (:func:`gate_fluid_options`): clamped pressure (p >= 0, Hughes & Graham 2010,
-J. Hydraul. Res. 48:61) and no-slip walls. Measured without them: the thin jet squeezed out
-under the tip goes to negative pressure (−700 Pa) and is sucked into the floor (a leak at
-t = 0.055 s); with the clamp but free-slip walls, spray particles at the jet front (p = 0)
-drift into the floor 0.24 m downstream (t = 0.17 s); the no-slip wall's viscous term
-resists their approach. Neither option moves the tip by more than 0.4 mm (1 %) over the
-time the runs without it lasted.
+J. Hydraul. Res. 48:61) and no-slip walls, which keep the thin jet under the tip and the
+spray at its front out of the floor (the measurements are in docs/design-notes.md).
 
 Reference (judged): SPHinXsys's peak horizontal tip displacement 45.8 mm with these E, ν
-(validation.md §8; in SPHinXsys's stored regression data for this case the x of an observer
-at the gate's downstream bottom corner falls from 395.0 mm to 349.27 mm: 45.7 mm), within
-15 %. The model's tip is
-the bottom row's downstream corner particle (nearest SPHinXsys's observer); the bottom row's
-mean is reported beside it. Informative: the peak's time (Antoci's experiment peaks at about
-40–45 mm at t ≈ 0.15–0.25 s, as quoted in the task; no data file is stored here and the
-paper's figure was not checked, so nothing is judged against it), the peak vertical
-displacement against SPHinXsys's 19.6 mm, and the
-gate alone under a small uniform pressure against Timoshenko's cantilever (its bending
-stiffness at this resolution).
+(docs/validation.md §8; in SPHinXsys's stored regression data for this case the x of an
+observer at the gate's downstream bottom corner falls from 395.0 mm to 349.27 mm: 45.7 mm),
+within 15 %. The model's tip is the bottom row's downstream corner particle (nearest
+SPHinXsys's observer); the bottom row's mean is reported beside it. Informative: the peak's
+time, the peak vertical displacement against SPHinXsys's 19.6 mm, and the gate alone under a
+small uniform pressure against Timoshenko's cantilever (its bending stiffness at this
+resolution). Antoci's experiment peaks at about 40–45 mm at t ≈ 0.15–0.25 s; no data file of
+it is held here, so nothing is judged against it.
 """
 
 from __future__ import annotations
@@ -91,13 +78,13 @@ CLAMP_Y = 0.079  # m: gate particles with their centre above are fixed
 CLAMP_ROWS = 4  # fixed rows under the holder
 WALL_TOP = 0.18  # m: the tank walls and the holder reach this height
 DOWNSTREAM = 0.4  # m of dry floor to the right of the gate
-#: SPHinXsys's rubber (validation.md §8).
+#: SPHinXsys's rubber (docs/validation.md §8).
 RUBBER = ElasticSolid(E=7.8e6, nu=0.47, rho=1100.0, name="rubber")
 C0 = 20.0  # m/s, 12 x sqrt(2 g H) = 1.657 m/s
 FULL_DX = 1.25e-3  # m: 4 particles across the gate
 TEST_DX = 2.5e-3  # m: 2 across (the test tier; its gate is too stiff in bending, see below)
 T_END = 0.4  # s
-#: SPHinXsys's peak tip displacement with RUBBER [m] (validation.md §8).
+#: SPHinXsys's peak tip displacement with RUBBER [m] (docs/validation.md §8).
 SPHINXSYS_PEAK_DX = 0.0458
 SPHINXSYS_PEAK_DY = 0.0196
 TOLERANCE = 0.15  # the issue's target on the peak horizontal displacement
@@ -330,7 +317,7 @@ def gate(
     dx_peak, t_peak = peak(s, 3)
     res.add("peak_tip_dx", dx_peak if done else math.nan, SPHINXSYS_PEAK_DX, TOLERANCE,
             "largest horizontal displacement of the gate's downstream bottom corner particle vs "
-            f"SPHinXsys (E = 7.8 MPa, nu = 0.47; validation.md §8), at t = {t_peak:.3f} s "
+            f"SPHinXsys (E = 7.8 MPa, nu = 0.47; docs/validation.md §8), at t = {t_peak:.3f} s "
             f"(Antoci's experiment peaks at about 0.15-0.25 s: quoted, no data stored){why}")  # fmt: skip
     res.parameters["peak_tip_dx_time_s"] = t_peak
     dy_peak, t_dy = peak(s, 4)

@@ -1,11 +1,11 @@
-"""Hertz contact (seed §4.3; validation.md §3): a rigid disk pressed into a steel plate (2-D,
+"""Hertz contact (seed §4.3; docs/validation.md §3): a rigid disk pressed into a steel plate (2-D,
 plane strain) and a rigid sphere pressed into a steel block (3-D).
 
 Set-up. The plate's particles are cubes of side dx; columns sit at x = i dx, i = -n..n, so one
 column is on the axis under the indenter; rows at y = (j + 1/2) dx. The undeformed top surface
 is the top particles' upper cube faces, y_top = ny dx. The indenter starts touching that
 surface and is held, during dynamic relaxation
-(:meth:`~lagfsi.simulation.Simulation.solve_static`), at the indentation d below it; each
+(:meth:`~lagfsi.solid.simulation.Simulation.solve_static`), at the indentation d below it; each
 further indentation continues from the last solution scaled by the ratio of the indentations.
 
 Two boundaries (``base``):
@@ -22,7 +22,7 @@ Two boundaries (``base``):
   depth, which is what the formula describes.
 
 Measured: the load P = the contact force on the indenter (N per metre of depth in 2-D); the
-contact pressure of each particle p_i = |f_i| / (dx t) (lagfsi.rigid.contact_pressure);
+contact pressure of each particle p_i = |f_i| / (dx t) (lagfsi.solid.results.contact_pressure);
 the peak pressure p0 = max p_i; the half-width a from a least-squares fit of the ellipse
 p0' sqrt(1 - x^2/a^2) (a and p0' free) to the top row's p_i (a count of the particles in
 contact resolves a only to +-dx/2, 5 % at 2a = 20 dx; the fit uses every particle's force).
@@ -78,7 +78,7 @@ PAPER_COUNTS = (81, 10)
 INDENTATIONS = (26e-6, 30e-6, 35e-6, 40e-6, 49e-6)  # m
 TOL = 1e-5  # dynamic relaxation: P within 2e-5 of its converged value (the floor is ~3e-9)
 SAFETY = 0.8  # Courant number of the relaxation (the stable step includes the contact)
-KAPPA = 10.0  # rigid contact penalty / cube stiffness (lagfsi.rigid.RigidContact)
+KAPPA = 10.0  # rigid contact penalty / cube stiffness (lagfsi.solid.rigid.RigidContact)
 BASES = ("fixed", "half_plane")
 TRUNCATION_LAYERS = 2  # particle layers carrying the half-plane field: a full bond family inside
 LOAD_MATCH = 1e-4  # |P_measured / P_boundary - 1| at which the half-plane boundary is consistent

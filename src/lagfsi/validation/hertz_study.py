@@ -3,8 +3,8 @@
 Seed §4.3: "this close match was repeated for ... small disk radii ranging from 2-5 inches as
 well as 20 to 50 meter". Here the paper's set-up (``cases/hertz.toml``: 81 x 10 steel particles
 of 0.25 m, bottom row fixed) is swept over R in {2 in, 3.5 in, 5 in, 2 m, 20 m, 50 m} and
-d in {26, 30, 35, 40, 49} um with :func:`lagfsi.sweep.sweep` (issue 9). Each row compares the
-model's load P with the 2-D Hertz load at that d from the log formula (validation.md §3, depth
+d in {26, 30, 35, 40, 49} um with :func:`lagfsi.run.sweep.sweep` (issue 9). Each row compares the
+model's load P with the 2-D Hertz load at that d from the log formula (docs/validation.md §3, depth
 of the fixed row), and with the paper's own recipe P = pi a p0 / 2, a = R sin(acos((R-d)/R)),
 p0 = a E*/(2R). All rows are informative: with 0.25 m particles one particle carries the whole
 load (the contact patch is millimetres wide), so this set-up cannot resolve Hertz at any R;

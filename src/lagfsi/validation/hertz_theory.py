@@ -1,4 +1,4 @@
-"""Hertz's contact formulas (validation.md §3; Johnson, *Contact Mechanics*, 1985, ch. 4-5)
+"""Hertz's contact formulas (docs/validation.md §3; Johnson, *Contact Mechanics*, 1985, ch. 4-5)
 and the seed paper's own recipe (§4.3, eqs. 16-19). SI units; E* = E/(1 - nu^2) against a
 rigid indenter; 2-D loads P per unit length [N/m]."""
 

@@ -1,4 +1,4 @@
-"""The Lamé thick-walled ring and the paper's water-filled pressure vessel (validation.md §4–5).
+"""The Lamé thick-walled ring and the paper's water-filled pressure vessel (docs/validation.md §4–5).
 
 Analytical references (SI units; Timoshenko & Goodier, *Theory of Elasticity*, §28):
 a ring a <= r <= b under internal pressure p, free outside, with A = p a²/(b² − a²) and
@@ -84,7 +84,7 @@ def lame(
     they stand, for comparing particles whose centres lie just outside a nominal radius).
     ``plane``: "strain" (eps_z = 0) or "stress" (sigma_z = 0). E [Pa], nu [-].
     Returns arrays shaped like ``r``: ``sigma_r``, ``sigma_theta``, ``sigma_z`` [Pa] (0 in plane
-    stress) and ``u`` [m], the radial displacement (module docstring; validation.md §4).
+    stress) and ``u`` [m], the radial displacement (module docstring; docs/validation.md §4).
     """
     a, b = _check_ring(a, b, E, nu, plane)
     p = check_finite("ring.p", p)
@@ -110,7 +110,7 @@ def ring_compliance(a: float, b: float, E: float, nu: float, plane: str = "strai
 def vessel_equilibrium(
     a: float, b: float, p0: float, K: float, E: float, nu: float, plane: str = "strain"
 ) -> tuple[float, float]:
-    """Coupled equilibrium of a water-filled ring (validation.md §5).
+    """Coupled equilibrium of a water-filled ring (docs/validation.md §5).
 
     Water of bulk modulus K [Pa] (p = K(rho/rho0 − 1)) at initial gauge pressure p0 [Pa] fills
     the ring a..b [m] (E [Pa], nu, ``plane``). Returns (p [Pa], u(a) = c p [m]) solving
@@ -176,7 +176,7 @@ def paper_vessel(
     """The water disk (radius a = n_inner dx) and the ring (a to b = (n_inner + n_wall) dx),
     centred at the origin [m].
 
-    :func:`lagfsi.geometry.fill` anchors its lattice at the shape's lower bound, −a resp. −b,
+    :func:`lagfsi.core.geometry.fill` anchors its lattice at the shape's lower bound, −a resp. −b,
     both whole multiples of dx, so both shapes get particles at ((i + 1/2) dx, (j + 1/2) dx):
     the same lattice. No centre lies on either circle (r²/dx² is an integer + 1/2), so the two
     fills do not overlap and together tile the disk of radius b.

@@ -4,7 +4,7 @@ The exact solution is the affine field everywhere, with uniform stress: Hooke's
 sigma = lambda tr(eps) I + 2 G eps (eps = sym(grad u); lambda* in plane stress) for the
 "linear" strain option, and the St Venant-Kirchhoff sigma = F S F^T / J for "svk". A correct
 method returns the interior to that stress to solver tolerance (target 1e-6 relative), for
-any nu: the test that pair springs fail (validation.md §1).
+any nu: the test that pair springs fail (docs/validation.md §1).
 
 The boundary layer is 2 * reach lattice layers deep (reach = how far a bond family reaches):
 a free particle's force involves its neighbours' families, so the free particles must not

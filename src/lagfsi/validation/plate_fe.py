@@ -1,7 +1,7 @@
 """An independent reference for the 2-D Hertz indentation of a *finite* plate: linear finite
 elements (plane strain, bilinear quadrilaterals, 2 x 2 Gauss points) on a graded grid.
 
-Why: the 2-D indentation d = (2P/(pi E*)) [ln(2h/a) - nu/(2(1-nu))] (validation.md §3) is the
+Why: the 2-D indentation d = (2P/(pi E*)) [ln(2h/a) - nu/(2(1-nu))] (docs/validation.md §3) is the
 approach between the indenter and the point at depth h on the axis of a *half-plane*. A plate
 of depth h on a fixed base with free sides is a different elastic problem; for h = 10a its d is
 about 7-8 % larger (this module, and the particle model agree). So the Hertz case reports d

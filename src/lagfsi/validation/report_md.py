@@ -47,3 +47,34 @@ def write_report(results: list[CaseResult], folder: str, summary: str | None = N
         f"<pre>{html.escape(md)}</pre>",
     )
     return path
+
+
+def write_results(results: list[CaseResult], path: str) -> str:
+    """Write the full results table of a validation run to ``path`` (Markdown, no pictures:
+    ``docs/results.md`` is this file of the last complete run); returns the path."""
+    import datetime
+    import platform
+
+    judged = [q for r in results for q in r.quantities.values() if q.tolerance is not None]
+    missed = [r.case for r in results if not r.passed]
+    total = sum(r.wall_time_s for r in results)
+    parts = [
+        "# Validation results",
+        "",
+        f"*Written by `lagfsi validate --full --results {os.path.basename(path)}` on "
+        f"{datetime.date.today().isoformat()} ({platform.machine()}, {os.cpu_count()} cores): "
+        f"{len(results)} cases in {total / 60:.1f} minutes. The references, and how to read "
+        "each row, are in docs/validation.md.*",
+        "",
+        f"{sum(bool(q.passed) for q in judged)} of {len(judged)} judged quantities pass"
+        + (f"; targets missed in: {', '.join(missed)}." if missed else "."),
+        "",
+        "| case | pass | wall time [s] |",
+        "|---|---|---|",
+    ]
+    parts += [
+        f"| {r.case} | {'yes' if r.passed else '**NO**'} | {r.wall_time_s:.1f} |" for r in results
+    ]
+    parts += ["", format_table(results), ""]
+    write_text_atomic(path, "\n".join(parts))
+    return path

@@ -1,4 +1,4 @@
-"""The paper's water-filled pressure vessel (seed §4.4; validation.md §4, §5): a steel ring five
+"""The paper's water-filled pressure vessel (seed §4.4; docs/validation.md §4, §5): a steel ring five
 particles thick around a water disk of radius 20 particles, dx = 0.0234 m, water K = 2.15 GPa
 at an initial gauge pressure p0, no gravity, nothing outside.
 
@@ -8,7 +8,7 @@ and the ring. The lattice ring is a staircase body: a finite-element model of it
 itself ~11 % more compliant than Lamé's circular ring (its corner teeth carry almost no hoop
 load; tests/test_lame.py), so the lattice vessel cannot meet Lamé's u(a) at 5 particles; the
 polar ring meets it to 1 %. The polar water is *packed* before the run
-(:func:`lagfsi.packing.pack_fluid_points`, the ring held, equal volumes pi a^2 / n): circles
+(:func:`lagfsi.fluid.packing.pack_fluid_points`, the ring held, equal volumes pi a^2 / n): circles
 of particles are not a rest state of the SPH momentum equation (the kernel-gradient moment
 |g| h ~ 0.06), and at 1 atm with the real K the flow that residual drives makes the pressure
 creep 22 % low; packed to |g| h <= 2e-4 the vessel holds 1 atm to 0.4 %. The lattice water is
@@ -18,7 +18,7 @@ already at rest (a full lattice with the ring's cells) and is not packed.
 movement of solid and liquid particles against time is plotted like the paper's Fig. 7, and
 the run must be stable (finite, no leak, kinetic energy not growing).
 (ii) To equilibrium with a drag (:func:`solve_vessel`): the final mean water pressure and the
-ring's radial displacement against the exact coupled equilibrium of validation.md §5
+ring's radial displacement against the exact coupled equilibrium of docs/validation.md §5
 (:func:`~.lame.vessel_equilibrium`), both layouts, plane strain and stress, 1 atm and 10 MPa.
 The water starts at p0 with density rho(p0) and the mass of its cell at that density (the
 vessel is *filled* at p0: mass_at="initial"). The displacement measured is the mean radial
@@ -26,7 +26,7 @@ displacement of the ring particles facing the water, against Lamé's u at each o
 under the reference pressure (Lamé u falls about 1 % per dx/2 there).
 (iii) The ring alone under a prescribed pressure (:func:`~.lame.vessel_ring`).
 
-Both couplings of :mod:`lagfsi.coupling` run at the same set-up: "wall" (judged; the default)
+Both couplings of :mod:`lagfsi.fsi.coupling` run at the same set-up: "wall" (judged; the default)
 and the paper's "repulsive" (reported: it cannot hold the pressure, see the notes).
 """
 
@@ -280,7 +280,7 @@ def vessel(out_dir: str | None = None, quick: bool = False) -> CaseResult:
             why = "" if judged else f" [the paper's {paper}: shown, target not applied]"
             res.add(f"{key}.p", out["p"], ref["p"], tol,
                     f"mean water pressure; {state} in {out['steps']} steps "
-                    f"({out['wall_time_s']:.1f} s); validation.md §5{why}")  # fmt: skip
+                    f"({out['wall_time_s']:.1f} s); docs/validation.md §5{why}")  # fmt: skip
             stair = (" — the staircase ring is itself ~11 % softer than Lamé's circle (FE, "
                      "tests/test_lame.py)") if layout == "lattice" and method == "wall" else ""  # fmt: skip
             res.add(f"{key}.u_inner", out["u_inner"], ref["u_inner"], tol,
