@@ -32,7 +32,8 @@ import tempfile
 import numpy as np
 
 from lagfsi.fluid.options import FluidOptions
-from lagfsi.validation.fluid import MARTIN_MOYCE_T, MARTIN_MOYCE_Z, G, dambreak_run, surge_front
+from lagfsi.validation.dambreak import MARTIN_MOYCE_T, MARTIN_MOYCE_Z, dambreak_run, surge_front
+from lagfsi.validation.fluid import G
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from peers import LAUNCH  # noqa: E402  (the dam_break_2d launcher with h, m at --dx)

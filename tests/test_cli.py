@@ -26,3 +26,37 @@ def test_console_script_is_installed():
         [sys.executable, "-m", "lagfsi.cli", "--help"], capture_output=True, text=True
     )
     assert res.returncode == 0 and "validate" in res.stdout
+
+
+def test_validate_writes_the_report_its_picture_and_the_results_table(tmp_path):
+    report, table = tmp_path / "report", tmp_path / "results.md"
+    res = CliRunner().invoke(
+        main, ["validate", "shear", "--report", str(report), "--results", str(table)]
+    )
+    assert res.exit_code == 0, res.output
+    assert (report / "summary.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "![summary](summary.png)" in (report / "report.md").read_text()
+    text = table.read_text()
+    assert "1 of 1 judged quantities pass" in text and "| shear | tau |" in text
+
+
+def test_the_quick_start_is_a_few_fast_cases_and_full_is_every_case():
+    from lagfsi.validation import CASES, QUICK
+
+    assert set(QUICK) < set(CASES) and len(QUICK) <= 5
+    res = CliRunner().invoke(main, ["validate", "shear", "--full"])
+    assert res.exit_code != 0 and "--full" in res.output
+
+
+def test_builtin_cases_run_by_name_and_are_listed(tmp_path):
+    from lagfsi.validation import cases
+
+    res = CliRunner().invoke(main, ["cases", "--copy", str(tmp_path / "mine")])
+    assert res.exit_code == 0, res.output
+    for name in cases.names():
+        assert name in res.output and (tmp_path / "mine" / f"{name}.toml").is_file()
+    res = CliRunner().invoke(main, ["run", "shear", "--out", str(tmp_path / "out"), "--quiet"])
+    assert res.exit_code == 0, res.output
+    assert json.loads((tmp_path / "out" / "summary.json").read_text())["status"] == "converged"
+    res = CliRunner().invoke(main, ["run", "no_such_case"])
+    assert res.exit_code != 0 and "no_such_case" in res.output and "shear" in res.output

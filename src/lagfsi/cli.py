@@ -57,8 +57,8 @@ def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -
     checkpoints, log and summary."""
     from .run import run_case
 
-    out_dir = out_dir or os.path.join("out", _case_path(case_file).stem)
     try:
+        out_dir = out_dir or os.path.join("out", _case_path(case_file).stem)
         summary = run_case(_load(case_file), out_dir, restart=restart, quiet=quiet)
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc

@@ -12,10 +12,8 @@ import numpy as np
 import pytest
 
 from lagfsi.validation import CASES
+from lagfsi.validation.dambreak import MARTIN_MOYCE_T, MARTIN_MOYCE_Z, dambreak
 from lagfsi.validation.fluid import (
-    MARTIN_MOYCE_T,
-    MARTIN_MOYCE_Z,
-    dambreak,
     hydrostatic_height,
     hydrostatic_pressure,
     hydrostatic_run,

@@ -18,7 +18,16 @@ import numpy as np
 from ..core import NON_NEGATIVE, POSITIVE, Options, Range, option
 from ..errors import InputError
 from ..fluid import Fluid, FluidBuilder, FluidModel, FluidOptions, FluidSimulation
-from .schema import Case, OutputSpec, PointsShape, ShapeSpec, Vec, build_shape, vector
+from .schema import (
+    Case,
+    OutputSpec,
+    PointsShape,
+    ShapeSpec,
+    Vec,
+    build_shape,
+    exactly_one_end,
+    vector,
+)
 
 AXES = ("x", "y", "z")
 
@@ -44,11 +53,7 @@ class FluidSimulationSpec(Options):
                                         range=POSITIVE)  # fmt: skip
 
     def check(self) -> None:
-        if (self.end_time is None) == (self.steps is None):
-            raise InputError(
-                f"{self.table}.end_time", (self.end_time, self.steps),
-                "exactly one of end_time [s] or steps",
-            )  # fmt: skip
+        exactly_one_end(self)
         if self.damping > 0 and self.damping_time is None:
             raise InputError(
                 f"{self.table}.damping_time", None,
@@ -119,21 +124,28 @@ class FluidOutputSpec(OutputSpec):
 
 
 @dataclass(frozen=True, kw_only=True)
-class FluidCaseSpec(Options):
-    """A fluid case file."""
+class FluidTables(Options):
+    """The tables that describe a fluid: in a fluid case and, beside the solid's, in a coupled
+    one."""
 
-    simulation: FluidSimulationSpec = option(doc="the run")
     liquid: Fluid = option(doc="the liquid")
     fluid_bodies: list[FluidBodySpec] = option(doc="[[fluid_bodies]] tables")
     fluid: FluidOptions = option(factory=FluidOptions, doc="the WCSPH method")
     walls: list[WallSpec] = option(factory=list, doc="[[walls]] tables")
     tank: TankSpec | None = option(None, "walls around a box")
-    periodic: PeriodicSpec = option(factory=PeriodicSpec, doc="periodic axes")
-    output: FluidOutputSpec = option(factory=FluidOutputSpec, doc="what the run writes")
 
     def check(self) -> None:
         if not self.fluid_bodies:
             raise InputError(f"{self.table}.fluid_bodies", [], "at least one fluid body")
+
+
+@dataclass(frozen=True, kw_only=True)
+class FluidCaseSpec(FluidTables):
+    """A fluid case file."""
+
+    simulation: FluidSimulationSpec = option(doc="the run")
+    periodic: PeriodicSpec = option(factory=PeriodicSpec, doc="periodic axes")
+    output: FluidOutputSpec = option(factory=FluidOutputSpec, doc="what the run writes")
 
 
 class FluidCase(Case):

@@ -12,6 +12,7 @@ its ``container`` a shape table), ``[solid]``, ``[materials.NAME]``, ``[[bodies]
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import pathlib
 from collections.abc import Callable
@@ -19,27 +20,11 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from ..core import NON_NEGATIVE, POSITIVE, Options, Range, Shape, option
-from ..errors import InputError
-from ..fluid import Fluid, FluidOptions
 from ..fsi import CoupledSimulation, CouplingOptions
-from ..solid import ElasticSolid, SolidOptions
-from .fluid import (
-    FluidBodySpec,
-    FluidCase,
-    FluidCaseSpec,
-    FluidSimulationSpec,
-    TankSpec,
-    WallSpec,
-)
-from .schema import Case, OutputSpec, ProbeSpec, RegionSpec, Vec, shape_converter
-from .solid import (
-    BodySpec,
-    ConditionSpec,
-    SolidCase,
-    SolidCaseSpec,
-    SolidSimulationSpec,
-    read_material,
-)
+from ..solid import ElasticSolid
+from .fluid import FluidCase, FluidCaseSpec, FluidSimulationSpec, FluidTables
+from .schema import Case, OutputSpec, ProbeSpec, Vec, exactly_one_end, shape_converter
+from .solid import SolidCase, SolidCaseSpec, SolidSimulationSpec, SolidTables, read_material
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -63,11 +48,7 @@ class FSISimulationSpec(Options):
     gravity: Vec | None = option(None, "gravity on the fluid", unit="m/s^2")
 
     def check(self) -> None:
-        if (self.end_time is None) == (self.steps is None):
-            raise InputError(
-                f"{self.table}.end_time", (self.end_time, self.steps),
-                "exactly one of end_time [s] or steps",
-            )  # fmt: skip
+        exactly_one_end(self)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,27 +62,16 @@ class FSIOutputSpec(OutputSpec):
 
 
 @dataclass(frozen=True, kw_only=True)
-class FSICaseSpec(Options):
-    """A coupled case file."""
+class FSICaseSpec(SolidTables, FluidTables):
+    """A coupled case file: the solid's tables and the fluid's side by side, and these."""
 
     simulation: FSISimulationSpec = option(doc="the run")
-    materials: dict[str, ElasticSolid] = option(doc="[materials.NAME] tables")
-    bodies: list[BodySpec] = option(doc="[[bodies]] tables (the solid)")
-    liquid: Fluid = option(doc="the liquid")
-    fluid_bodies: list[FluidBodySpec] = option(doc="[[fluid_bodies]] tables")
     coupling: CouplingOptions = option(factory=CouplingOptions, doc="the coupling")
-    solid: SolidOptions = option(factory=SolidOptions, doc="the solid method")
-    regions: list[RegionSpec] = option(factory=list, doc="[[regions]] tables")
-    conditions: list[ConditionSpec] = option(factory=list, doc="[[conditions]] tables")
-    fluid: FluidOptions = option(factory=FluidOptions, doc="the WCSPH method")
-    walls: list[WallSpec] = option(factory=list, doc="[[walls]] tables")
-    tank: TankSpec | None = option(None, "walls around a box")
     output: FSIOutputSpec = option(factory=FSIOutputSpec, doc="what the run writes")
 
     def check(self) -> None:
-        for name in ("materials", "bodies", "fluid_bodies"):
-            if not getattr(self, name):
-                raise InputError(f"{self.table}.{name}", [], "at least one entry")
+        SolidTables.check(self)
+        FluidTables.check(self)
 
 
 class FSICase(Case):
@@ -118,14 +88,12 @@ class FSICase(Case):
         solid = SolidCaseSpec(
             simulation=SolidSimulationSpec(dim=s.dim, dx=s.dx, plane=s.plane,
                                            thickness=s.thickness, steps=1),
-            materials=spec.materials, bodies=spec.bodies, solid=spec.solid,
-            regions=spec.regions, conditions=spec.conditions,
+            **{f.name: getattr(spec, f.name) for f in dataclasses.fields(SolidTables)},
         )  # fmt: skip
         fluid = FluidCaseSpec(
             simulation=FluidSimulationSpec(physics="fluid", dim=s.dim, dx=s.dx, steps=1,
                                            gravity=s.gravity),
-            liquid=spec.liquid, fluid_bodies=spec.fluid_bodies, fluid=spec.fluid,
-            walls=spec.walls, tank=spec.tank,
+            **{f.name: getattr(spec, f.name) for f in dataclasses.fields(FluidTables)},
         )  # fmt: skip
         self.solid_case = SolidCase(solid, data, folder)
         self.fluid_case = FluidCase(fluid, data, folder)

@@ -35,19 +35,10 @@ from ..solid import (
     RigidSphere,
     semicircle_of_particles,
 )
-from .schema import Vec, vector
+from .schema import DiskShape, Vec, vector
 
 
 # -- shapes: one table per type -----------------------------------------------------------------
-@dataclass(frozen=True, kw_only=True)
-class RigidBallShape(Options):
-    """A rigid disk (2-D) or sphere (3-D)."""
-
-    type: Literal["disk", "sphere"] = option(doc="'disk' in 2-D, 'sphere' in 3-D")
-    centre: Vec = option(doc="centre", unit="m")
-    radius: float = option(doc="radius", unit="m", range=POSITIVE)
-
-
 @dataclass(frozen=True, kw_only=True)
 class RigidCylinderShape(Options):
     """A rigid circular cylinder (3-D), capped if a length is given."""
@@ -98,9 +89,7 @@ class ParticlesShape(Options):
     style: Literal["sphere", "cube"] = option("sphere", "member shape")
 
 
-RigidShapeSpec = (
-    RigidBallShape | RigidCylinderShape | HalfSpaceShape | RigidBoxShape | ParticlesShape
-)
+RigidShapeSpec = DiskShape | RigidCylinderShape | HalfSpaceShape | RigidBoxShape | ParticlesShape
 
 
 # -- motion -------------------------------------------------------------------------------------
@@ -156,7 +145,7 @@ def _nonzero(field: str, v: tuple[float, ...]) -> tuple[float, ...]:
 
 def rigid_shape(s: Any, field: str, dim: int):
     """The :mod:`lagfsi.solid.rigid` shape a ``shape`` table describes (checked for ``dim``)."""
-    if isinstance(s, RigidBallShape):
+    if isinstance(s, DiskShape):  # the bodies' disk table: a disk (2-D) or sphere (3-D)
         if s.type != ("disk" if dim == 2 else "sphere"):
             raise InputError(f"{field}.type", s.type, f"a shape for a {dim}-D case")
         centre = vector(f"{field}.centre", s.centre, dim)

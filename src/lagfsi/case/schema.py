@@ -32,6 +32,15 @@ def vector(field: str, v: Any, n: int, what: str = "coordinates in m") -> tuple[
     return tuple(float(c) for c in v)
 
 
+def exactly_one_end(spec: Any) -> None:
+    """A ``[simulation]`` table's run length: exactly one of ``end_time`` and ``steps``."""
+    if (spec.end_time is None) == (spec.steps is None):
+        raise InputError(
+            f"{spec.table}.end_time", (spec.end_time, spec.steps),
+            "exactly one of end_time [s] or steps",
+        )  # fmt: skip
+
+
 # -- the case ---------------------------------------------------------------------------------
 class Case:
     """A checked case file: ``spec`` (its top-level table, an options object), ``data`` (the

@@ -227,23 +227,30 @@ class SolidOutputSpec(OutputSpec):
 
 
 @dataclass(frozen=True, kw_only=True)
-class SolidCaseSpec(Options):
-    """A solid case file."""
+class SolidTables(Options):
+    """The tables that describe a solid: in a solid case and, beside the fluid's, in a coupled
+    one."""
 
-    simulation: SolidSimulationSpec = option(doc="the run")
     materials: dict[str, ElasticSolid] = option(doc="[materials.NAME] tables")
     bodies: list[BodySpec] = option(doc="[[bodies]] tables")
     solid: SolidOptions = option(factory=SolidOptions, doc="the solid method")
-    rigid_bodies: list[RigidBodySpec] = option(factory=list, doc="[[rigid_bodies]] tables")
     regions: list[RegionSpec] = option(factory=list, doc="[[regions]] tables")
     conditions: list[ConditionSpec] = option(factory=list, doc="[[conditions]] tables")
-    output: SolidOutputSpec = option(factory=SolidOutputSpec, doc="what the run writes")
 
     def check(self) -> None:
         if not self.materials:
             raise InputError(f"{self.table}.materials", {}, "at least one material")
         if not self.bodies:
             raise InputError(f"{self.table}.bodies", [], "at least one body")
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolidCaseSpec(SolidTables):
+    """A solid case file."""
+
+    simulation: SolidSimulationSpec = option(doc="the run")
+    rigid_bodies: list[RigidBodySpec] = option(factory=list, doc="[[rigid_bodies]] tables")
+    output: SolidOutputSpec = option(factory=SolidOutputSpec, doc="what the run writes")
 
 
 def read_material(value: Any, path: str) -> ElasticSolid:

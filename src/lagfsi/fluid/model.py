@@ -187,6 +187,40 @@ class FluidState:
         nf, n, dim = self.ids.shape[0], self.x.shape[0], self.x.shape[1]
         return FluidState(**self._kept(), **self.work_arrays(nf, n, dim))
 
+    #: The scalars a checkpoint keeps, with their types.
+    SCALARS = {"t": float, "step": int, "dt": float}
+
+    def checkpoint(self, prefix: str = "") -> dict[str, Array]:
+        """Every array (``prefix + "state." + name``) and scalar (``prefix + "scalar." +
+        name``) of the state, for a checkpoint (:meth:`from_checkpoint` reads them back)."""
+        data = {f"{prefix}state.{k}": v for k, v in vars(self).items() if isinstance(v, np.ndarray)}
+        data.update({f"{prefix}scalar.{k}": np.array(getattr(self, k)) for k in self.SCALARS})
+        return data
+
+    def from_checkpoint(self, data: dict[str, Array], prefix: str, path: str) -> FluidState:
+        """The state :meth:`checkpoint` wrote into ``data``, checked against this one (same
+        shapes, dtypes and wall positions: the same case); InputError naming ``restart``."""
+        arrays = {}
+        for name, current in vars(self).items():
+            if not isinstance(current, np.ndarray):
+                continue
+            value = data.get(f"{prefix}state.{name}")
+            if value is None or value.shape != current.shape or value.dtype != current.dtype:
+                got = None if value is None else (value.shape, str(value.dtype))
+                raise InputError(
+                    "restart",
+                    path,
+                    f"a checkpoint of this case (state.{name}: {(current.shape, str(current.dtype))}"
+                    f", the checkpoint has {got})",
+                )
+            arrays[name] = np.ascontiguousarray(value)
+        missing = [k for k in self.SCALARS if f"{prefix}scalar.{k}" not in data]
+        if missing:
+            raise InputError("restart", path, f"a complete checkpoint (missing scalars {missing})")
+        return FluidState(
+            **arrays, **{k: cast(data[f"{prefix}scalar.{k}"]) for k, cast in self.SCALARS.items()}
+        )
+
     def permute_fluid(self, order: Array) -> None:
         """Reorder the fluid rows by ``order`` (n_fluid,) (wall rows stay)."""
         nf = self.n_fluid

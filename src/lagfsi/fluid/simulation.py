@@ -156,41 +156,20 @@ class FluidSimulation(Stepper):
         }
         if nl.x_built is not None:
             data["nlist.x_built"] = nl.x_built
-        for k, v in vars(st).items():
-            if isinstance(v, np.ndarray):
-                data[f"state.{k}"] = v
-        for k in self.SCALARS:
-            data[f"scalar.{k}"] = np.array(getattr(st, k))
+        data.update(st.checkpoint())
         return data
-
-    SCALARS = {"t": float, "step": int, "dt": float}
 
     def restore(self, data: dict[str, Array], path: str = "checkpoint") -> None:
         """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles, walls)."""
         st = self.state
-        arrays = {}
-        for name, current in vars(st).items():
-            if not isinstance(current, np.ndarray):
-                continue
-            value = data.get(f"state.{name}")
-            if value is None or value.shape != current.shape or value.dtype != current.dtype:
-                got = None if value is None else (value.shape, str(value.dtype))
-                raise InputError(
-                    "restart",
-                    path,
-                    f"a checkpoint of this case (state.{name}: {(current.shape, str(current.dtype))}"
-                    f", the checkpoint has {got})",
-                )
-            arrays[name] = np.ascontiguousarray(value)
+        missing = [k for k in ("nlist.offsets", "nlist.indices", "nlist.x_built") if k not in data]
+        if missing:
+            raise InputError("restart", path, f"a complete fluid checkpoint (missing {missing})")
+        new = st.from_checkpoint(data, "", path)
         nf = self.model.n_fluid
         # the wall rows never move: a checkpoint of another geometry shows here
-        if not np.array_equal(arrays["x"][nf:], st.x[nf:]):
+        if not np.array_equal(new.x[nf:], st.x[nf:]):
             raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
-        missing = [k for k in ("nlist.offsets", "nlist.indices", "nlist.x_built") if k not in data]
-        if missing or any(f"scalar.{k}" not in data for k in self.SCALARS):
-            raise InputError("restart", path, f"a complete fluid checkpoint (missing {missing})")
-        scalars = {k: cast(data[f"scalar.{k}"]) for k, cast in self.SCALARS.items()}
-        new = type(st)(**arrays, **scalars)
         off, ind = data["nlist.offsets"], data["nlist.indices"]
         bad = off.shape != (st.x.shape[0] + 1,) or data["nlist.x_built"].shape != st.x[:nf].shape
         if bad or (ind.size and int(ind.max()) >= st.x.shape[0]):

@@ -391,17 +391,13 @@ class CoupledSimulation(Stepper):
         if self._cross is not None:
             data["cross.offsets"], data["cross.indices"] = self._cross
             data["cross.built"] = self._cross_built
-        for k, v in vars(st).items():
-            if isinstance(v, np.ndarray):
-                data[f"fluid.state.{k}"] = v
-        for k in ("t", "step", "dt"):
-            data[f"fluid.scalar.{k}"] = np.array(getattr(st, k))
+        data.update(st.checkpoint("fluid."))
         return data
 
     def restore(self, data: dict[str, Array], path: str = "checkpoint") -> None:
         """Continue from :meth:`checkpoint`'s ``data`` (of this case)."""
         need = ["dt", "substeps", "f_solid", "held", "nlist.offsets", "nlist.indices",
-                "nlist.x_built", "nlist.solid_built", "fluid.scalar.t"]  # fmt: skip
+                "nlist.x_built", "nlist.solid_built"]  # fmt: skip
         missing = [k for k in need if k not in data]
         if missing:
             raise InputError("restart", path, f"a complete coupled checkpoint (missing {missing})")
@@ -409,20 +405,11 @@ class CoupledSimulation(Stepper):
             raise InputError("restart", path, "a checkpoint of this case (the solid differs)")
         self.solid.restore({k[6:]: v for k, v in data.items() if k.startswith("solid.")}, path)
         st = self.fstate
-        arrays = {}
-        for name, current in vars(st).items():
-            if not isinstance(current, np.ndarray):
-                continue
-            value = data.get(f"fluid.state.{name}")
-            if value is None or value.shape != current.shape or value.dtype != current.dtype:
-                raise InputError("restart", path, f"a checkpoint of this case (fluid.state.{name})")
-            arrays[name] = np.ascontiguousarray(value)
+        new = st.from_checkpoint(data, "fluid.", path)
         nf = self.fluid.n_fluid
-        if not np.array_equal(arrays["x"][nf : self.first_solid], st.x[nf : self.first_solid]):
+        if not np.array_equal(new.x[nf : self.first_solid], st.x[nf : self.first_solid]):
             raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
-        scalars = {"t": float(data["fluid.scalar.t"]), "step": int(data["fluid.scalar.step"]),
-                   "dt": float(data["fluid.scalar.dt"])}  # fmt: skip
-        self.fstate = type(st)(**arrays, **scalars)
+        self.fstate = new
         self.dt = float(data["dt"])
         self.substeps = int(data["substeps"])
         self.f_solid[:] = data["f_solid"]

@@ -12,7 +12,8 @@ from collections.abc import Callable
 
 from . import cases
 from .bar import compression, shear, tension
-from .fluid import dambreak, hydrostatic, poiseuille
+from .dambreak import dambreak
+from .fluid import hydrostatic, poiseuille
 from .gate import gate
 from .hertz import hertz, hertz3d
 from .hertz_study import hertz_study

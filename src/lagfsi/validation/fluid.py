@@ -1,4 +1,5 @@
-"""The WCSPH water cases: hydrostatic tank, dam break, Poiseuille flow (docs/validation.md §7).
+"""The WCSPH water cases: hydrostatic tank and Poiseuille flow (docs/validation.md §7; the dam
+break is :mod:`lagfsi.validation.dambreak`).
 
 References, computed here:
 
@@ -7,8 +8,6 @@ References, computed here:
   p(y) = K [(1 + rho0 g H0 / K) exp(-rho0 g y / K) - 1], whose free surface sits at
   H' = (K / (rho0 g)) ln(1 + rho0 g H0 / K) (mass conservation); to first order in
   rho0 g H0 / K it is the textbook p = rho0 g (H0 - y), reported alongside.
-- **Dam break**: Martin & Moyce 1952 (Phil. Trans. R. Soc. A 244:312, Part IV, column
-  a = 2.25 in, height 2a): surge-front Z = z/a against T = t sqrt(2 g / a), the data below.
 - **Poiseuille flow**: Morris, Fox & Zhu 1997 (J. Comput. Phys. 136:214, eq. 25), plates at
   y = 0 and L, driven from rest by a body force F:
   u(y, t) = F/(2 nu) y (L - y)
@@ -24,7 +23,6 @@ import time
 import numpy as np
 
 from ..case import Case
-from ..core import neighbor_csr
 from ..errors import SimulationError
 from ..fluid import FluidOptions, FluidSimulation, find_leaks
 from .cases import data as builtin_case_dict
@@ -32,14 +30,6 @@ from .report import CaseResult
 
 G = 9.81  # m/s^2
 RHO0 = 1000.0  # kg/m^3
-
-#: Martin & Moyce 1952, surge front of a collapsing column (docs/validation.md §7).
-MARTIN_MOYCE_T = np.array(
-    [0.832, 1.219, 1.997, 2.547, 3.345, 4.034, 4.418, 5.091, 5.685, 6.306, 6.822]
-)
-MARTIN_MOYCE_Z = np.array(
-    [1.217, 1.474, 2.292, 2.995, 4.134, 4.944, 5.881, 6.980, 7.945, 8.966, 9.986]
-)
 
 #: Morris, Fox & Zhu 1997: plate gap, viscosity, body force; the reference times.
 POISEUILLE_L = 1e-3  # m
@@ -226,7 +216,8 @@ def hydrostatic(
             "top particle + dx/2 vs the compressed column's free surface",
         )
     if out_dir is not None and profiles:
-        plt = _pyplot()
+        from .plots import plt, save_figure
+
         fig, axes = plt.subplots(1, len(profiles), figsize=(4.5 * len(profiles), 4.0), sharey=True)
         axes = np.atleast_1d(axes)
         H = res.parameters["height_m"]
@@ -239,191 +230,7 @@ def hydrostatic(
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
         axes[0].set_ylabel("y [m]")
-        res.figures.append(_save(fig, os.path.join(out_dir, "hydrostatic_pressure.png")))
-    res.wall_time_s = time.perf_counter() - t0
-    return res
-
-
-# ---------------------------------------------------------------------------------------------
-# Dam break
-
-
-def surge_front(x: np.ndarray, h: float) -> float:
-    """Largest x [m] among fluid particles with at least one fluid neighbour within 2h."""
-    off, _ = neighbor_csr(x, 2.0 * h)
-    connected = np.diff(off) > 0
-    return float(x[connected, 0].max())
-
-
-def dambreak_run(
-    a: float = 0.1,
-    n: int = 50,
-    T_end: float = 7.0,
-    tank_length: float = 12.0,
-    options: FluidOptions | None = None,
-    log=None,
-) -> dict:
-    """Collapse an a x 2a column (n x 2n particles) at the left of a tank ``tank_length`` a long.
-
-    c0 = 10 sqrt(2 g 2a); hydrostatic initial pressure. Z = (front + dx/2) / a at the data's T
-    up to ``T_end``, and a curve every 10 steps for the plot.
-    """
-    dx = a / n
-    c0 = 10.0 * math.sqrt(2 * G * 2 * a)
-    d = builtin_case_dict("dambreak")  # cases/dambreak.toml with these changes
-    d["simulation"]["dx"] = dx
-    d["liquid"]["c0"] = c0
-    body = d["fluid_bodies"][0]
-    body["shape"].update(lower=[0.0, 0.0], upper=[a, 2 * a])
-    body["hydrostatic_surface"] = 2 * a  # p = rho0 g (2a - y)
-    d["tank"].update(lower=[0.0, 0.0], upper=[tank_length * a, 3 * a])
-    if options is not None:
-        d["fluid"] = dict(vars(options))
-    model = Case.from_dict(d).build()
-    sim = FluidSimulation(model, log=log)
-    t_scale = math.sqrt(a / (2 * G))  # t = T t_scale
-
-    def Z() -> float:
-        return (surge_front(sim.state.x[: model.n_fluid], model.h) + 0.5 * dx) / a
-
-    curve = [(0.0, Z())]
-
-    def record(s: FluidSimulation) -> None:
-        curve.append((s.state.t / t_scale, Z()))
-
-    t0 = time.perf_counter()
-    z_at = []
-    for T in MARTIN_MOYCE_T[MARTIN_MOYCE_T <= T_end]:
-        sim.run(t_end=T * t_scale, callback=record, every=10)
-        z_at.append(Z())
-    if sim.state.t < T_end * t_scale:
-        sim.run(t_end=T_end * t_scale, callback=record, every=10)
-    wall_s = time.perf_counter() - t0
-    leaks, _ = find_leaks(sim.state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
-    return {
-        "model": model,
-        "Z": np.array(z_at),
-        "curve": np.array(curve),
-        "steps": sim.state.step,
-        "wall_s": wall_s,
-        "leaks": int(leaks.size),
-        "mass": sim.fluid_mass(),
-        "c0": c0,
-        "dx": dx,
-    }
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path: str) -> str:
-    fig.axes[0].grid(alpha=0.3)
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=120)
-    _pyplot().close(fig)
-    return path
-
-
-def plot_dambreak(curve: np.ndarray, Z: np.ndarray, path: str, title: str) -> str:
-    """Model Z(T) against Martin & Moyce's points, as a PNG at ``path``."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(5.5, 4.0))
-    ax.plot(curve[:, 0], curve[:, 1], "-", label="lagfsi WCSPH")
-    ax.plot(MARTIN_MOYCE_T, MARTIN_MOYCE_Z, "o", mfc="none", label="Martin & Moyce 1952")
-    ax.plot(MARTIN_MOYCE_T[: Z.size], Z, "x", color="C0", label="model at the data's T")
-    ax.set_xlabel("T = t sqrt(2g/a)")
-    ax.set_ylabel("Z = z/a")
-    ax.set_title(title, fontsize=9)
-    ax.legend()
-    return _save(fig, path)
-
-
-def dambreak(
-    a: float = 0.1,
-    n: int = 50,
-    T_end: float = 7.0,
-    out_dir: str | None = None,
-    options: FluidOptions | None = None,
-) -> CaseResult:
-    """Martin & Moyce's collapsing column; with ``out_dir`` the plot of Z(T) against the data
-    goes there as dambreak_surge_front.png (``lagfsi validate dambreak --report DIR``).
-
-    The model runs ahead of the data, more so as it is refined (RMS for T <= 3: 14.0, 15.0,
-    15.7, 16.5 % at n = 25, 34, 50, 100), and so does a peer code on the same case: PySPH's
-    dam_break_2d, 11.8 % at a/dx = 34 and 13.3 % at 51, read with this front definition
-    (``benchmarks/peer_dambreak_front.py``). Only more wall friction slows it: with PySPH's
-    alpha = 0.1, h = 1.3 dx and the viscosity acting with the walls, lagfsi gives 8.7 % and
-    10.0 %, and that friction (nu ~ alpha c0 h / 8, ~1000 times water's) fades as h -> 0.
-    """
-    t0 = time.perf_counter()
-    res = CaseResult("dambreak")
-    tank = 12.0 if T_end > 3.2 else 4.0
-    r = dambreak_run(a, n, T_end, tank, options)
-    m = r["model"]
-    res.parameters = {
-        "a_m": a,
-        "column_particles": [n, 2 * n],
-        "dx": r["dx"],
-        "tank_length_a": tank,
-        "c0": r["c0"],
-        "options": vars(m.options),
-        "steps": r["steps"],
-        "run_s": r["wall_s"],
-    }
-    k = r["Z"].size
-    rel = (r["Z"] - MARTIN_MOYCE_Z[:k]) / MARTIN_MOYCE_Z[:k]
-    early = MARTIN_MOYCE_T[:k] <= 3.0
-    res.add(
-        "Z_rms_T<=3",
-        float(np.sqrt(np.mean(rel[early] ** 2))),
-        0.0,
-        0.05,
-        "RMS relative error of the surge front against Martin & Moyce for T <= 3",
-    )
-    res.add(
-        "Z_rms_all",
-        float(np.sqrt(np.mean(rel**2))),
-        0.0,
-        None,
-        f"the same over the {k} data points up to T = {MARTIN_MOYCE_T[k - 1]}",
-    )
-    # the experiment's gate took time to lift: the best constant delay of the model, as info
-    Tc, Zc = r["curve"][:, 0], r["curve"][:, 1]
-    shifts = np.linspace(0.0, 1.0, 201)
-    rms = [
-        np.sqrt(np.mean((np.interp(MARTIN_MOYCE_T[:k] - d, Tc, Zc) / MARTIN_MOYCE_Z[:k] - 1) ** 2))
-        for d in shifts
-    ]
-    best = int(np.argmin(rms))
-    res.add(
-        "Z_rms_all_delayed",
-        float(rms[best]),
-        0.0,
-        None,
-        f"the same after delaying the model by the best constant dT = {shifts[best]:.3f} "
-        "(the gate's lifting time is not modelled); not a target",
-    )
-    late = MARTIN_MOYCE_T[:k] >= 4.0
-    if late.sum() >= 3:
-        slope = np.polyfit(MARTIN_MOYCE_T[:k][late], r["Z"][late], 1)[0]
-        slope_ref = np.polyfit(MARTIN_MOYCE_T[:k][late], MARTIN_MOYCE_Z[:k][late], 1)[0]
-        res.add("front_speed_T>=4", slope, slope_ref, None, "dZ/dT fitted over T >= 4")
-    for T, z, zref in zip(MARTIN_MOYCE_T[:k], r["Z"], MARTIN_MOYCE_Z[:k], strict=True):
-        res.add(f"Z(T={T})", z, zref, None, "surge front z/a vs Martin & Moyce")
-    res.add(
-        "leaks", r["leaks"], 0.0, 0.0, "fluid particles more than dx/2 inside a wall at the end"
-    )
-    if out_dir is not None:
-        title = f"dam break a = {a} m, {n} x {2 * n} particles, c0 = {r['c0']:.3g} m/s"
-        path = os.path.join(out_dir, "dambreak_surge_front.png")
-        res.figures.append(plot_dambreak(r["curve"], r["Z"], path, title))
+        res.figures.append(save_figure(fig, os.path.join(out_dir, "hydrostatic_pressure.png")))
     res.wall_time_s = time.perf_counter() - t0
     return res
 
@@ -529,7 +336,8 @@ def poiseuille(n: int = 40, t_end: float = 1.0, out_dir: str | None = None) -> C
         "leaks", r["leaks"], 0.0, 0.0, "fluid particles more than dx/2 inside a wall at the end"
     )
     if out_dir is not None:
-        plt = _pyplot()
+        from .plots import plt, save_figure
+
         fig, ax = plt.subplots(figsize=(5.5, 4.0))
         L = POISEUILLE_L
         yy = np.linspace(0, L, 101)
@@ -540,6 +348,6 @@ def poiseuille(n: int = 40, t_end: float = 1.0, out_dir: str | None = None) -> C
         ax.set_ylabel("u / u_max")
         ax.set_title(f"Poiseuille start-up, {n} particles across (lines: series)", fontsize=9)
         ax.legend(fontsize=8)
-        res.figures.append(_save(fig, os.path.join(out_dir, "poiseuille_profiles.png")))
+        res.figures.append(save_figure(fig, os.path.join(out_dir, "poiseuille_profiles.png")))
     res.wall_time_s = time.perf_counter() - t0
     return res

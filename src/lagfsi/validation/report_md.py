@@ -61,13 +61,17 @@ def write_results(results: list[CaseResult], path: str) -> str:
     parts = [
         "# Validation results",
         "",
-        f"*Written by `lagfsi validate --full --results {os.path.basename(path)}` on "
+        f"*Written by `lagfsi validate --full --results {path}` on "
         f"{datetime.date.today().isoformat()} ({platform.machine()}, {os.cpu_count()} cores): "
         f"{len(results)} cases in {total / 60:.1f} minutes. The references, and how to read "
         "each row, are in docs/validation.md.*",
         "",
         f"{sum(bool(q.passed) for q in judged)} of {len(judged)} judged quantities pass"
-        + (f"; targets missed in: {', '.join(missed)}." if missed else "."),
+        + (
+            f"; targets missed in: {', '.join(missed)} (docs/validation.md says why)."
+            if missed
+            else "."
+        ),
         "",
         "| case | pass | wall time [s] |",
         "|---|---|---|",
