@@ -34,7 +34,7 @@ def _case(**sim):
 
 def test_blow_up_writes_the_last_good_state_as_checkpoint_and_output(tmp_path):
     d = _case(steps=400)
-    d["conditions"][1]["traction"] = [0.0, -1e11]  # half of E: the tip is flung away
+    d["conditions"][1]["traction"] = [0.0, -2e11]  # about E: the tip is flung away
     with pytest.raises(lf.SimulationError) as exc:
         run_case(Case.from_dict(d), str(tmp_path), quiet=True)
     msg = str(exc.value)

@@ -13,6 +13,7 @@ from click.testing import CliRunner
 
 from lagfsi.case import Case
 from lagfsi.cli import main
+from lagfsi.errors import InputError
 from lagfsi.io import atomic_path, checkpoint
 from lagfsi.run.common import run_case
 from lagfsi.solid import simulation as solid_sim
@@ -155,3 +156,34 @@ def test_output_files_respect_the_umask(tmp_path):
     target = tmp_path / "f.txt"
     write_text_atomic(str(target), "x")
     assert os.stat(target).st_mode & 0o777 == 0o666 & ~UMASK
+
+
+def test_a_restart_refuses_a_checkpoint_of_a_changed_case_naming_the_keys(tmp_path):
+    """E x 10 used to restart with the old time step and stop as 'gone unstable'; now the
+    changed keys are named. The run length and the output cadence may change."""
+    half = tmp_path / "half"
+    run_case(_case(200, checkpoint_every=200), str(half), quiet=True)
+    stiffer = copy.deepcopy(BASE)
+    stiffer["simulation"]["steps"] = 400
+    stiffer["materials"]["steel"]["E"] *= 10
+    stiffer["conditions"][1]["traction"] = [0.0, -1.0e6]
+    with pytest.raises(InputError) as exc:
+        run_case(Case.from_dict(stiffer), str(tmp_path / "x"), restart=str(half / "checkpoint.npz"),
+                 quiet=True)  # fmt: skip
+    assert exc.value.field == "restart"
+    assert "materials.steel.E" in str(exc.value) and "conditions.1.traction.1" in str(exc.value)
+    # longer, with another frame cadence: allowed, and logged
+    out = tmp_path / "longer"
+    run_case(_case(400, every=50), str(out), restart=str(half / "checkpoint.npz"), quiet=True)
+    log = (out / "run.log").read_text()
+    assert "restart: simulation.steps = 200 -> 400" in log and "output.every" in log
+
+
+def test_a_checkpoint_with_another_time_step_is_refused(tmp_path):
+    from lagfsi.errors import InputError as Err
+
+    sim = Simulation(Case.from_dict(BASE).build(), log=None)
+    data = sim.checkpoint()
+    other = Simulation(Case.from_dict(BASE).build(), safety=0.2, log=None)
+    with pytest.raises(Err, match="time step"):
+        other.restore(data)

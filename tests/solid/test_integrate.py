@@ -80,3 +80,28 @@ def test_static_solve_reports_iterations_and_stops_on_tolerance():
     assert tight.converged and tight.iterations > loose.iterations
     capped = lf.Simulation(sim.model, log=None).solve_static(tol=1e-10, max_iter=5)
     assert not capped.converged and capped.iterations == 5
+
+
+def test_a_run_at_the_largest_accepted_courant_number_can_move():
+    """safety = 0.8 is accepted as input; the running check holds the step to CHECK_COURANT at
+    the current speeds, so the run moves (it used to stop at once: the check equalled the
+    input limit) and the check stays below the measured critical value."""
+    import copy
+
+    from lagfsi.solid.integrate import CHECK_COURANT
+    from lagfsi.validation import cases
+
+    d = copy.deepcopy(cases.data("cantilever"))
+    d["simulation"].update(safety=MAX_COURANT, steps=3000)
+    sim = lf.Case.from_dict(d).simulation(log=None)
+    sim.run(steps=3000)
+    assert np.abs(sim.state.u).max() > 0 and np.all(np.isfinite(sim.state.u))
+    assert (
+        MAX_COURANT
+        < CHECK_COURANT
+        < min(
+            _critical_courant(block(dim, 6, options=o))
+            for dim in (2, 3)
+            for o in (lf.SolidOptions(), lf.SolidOptions(model="pair_bond"))
+        )
+    )

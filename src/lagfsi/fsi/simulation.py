@@ -403,6 +403,13 @@ class CoupledSimulation(Stepper):
             raise InputError("restart", path, f"a complete coupled checkpoint (missing {missing})")
         if data["f_solid"].shape != self.f_solid.shape:
             raise InputError("restart", path, "a checkpoint of this case (the solid differs)")
+        dt, substeps = float(data["dt"]), int(data["substeps"])
+        if not math.isclose(dt, self.dt, rel_tol=1e-12) or substeps != self.substeps:
+            raise InputError(
+                "restart", path, f"a checkpoint of this case (its fluid step {dt:.6g} s / "
+                f"{substeps} solid sub-steps are not this case's {self.dt:.6g} s / "
+                f"{self.substeps})",
+            )  # fmt: skip
         self.solid.restore({k[6:]: v for k, v in data.items() if k.startswith("solid.")}, path)
         st = self.fstate
         new = st.from_checkpoint(data, "fluid.", path)

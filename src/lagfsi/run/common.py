@@ -39,6 +39,10 @@ from ..io import checkpoint, write_text_atomic
 
 #: Seconds between progress lines.
 PROGRESS_SECONDS = 5.0
+#: What a restart may change in the case: the run's length and the output's cadence. Any other
+#: change (a material, the geometry, the method, dt, the series' columns) is refused, naming it.
+SAFE_CHANGES = ("simulation.steps", "simulation.end_time", "output.every", "output.every_time",
+                "output.vtk", "output.checkpoint_every", "output.walls")  # fmt: skip
 #: The status words of summary.json.
 STATUSES = ("running", "finished", "converged", "not converged", "interrupted", "failed")
 
@@ -220,6 +224,43 @@ def _json(value: Any) -> Any:
     return value
 
 
+def flatten(data: Any, prefix: str = "") -> dict[str, Any]:
+    """A case dict as {dotted key: value} (list items by index: ``bodies.0.shape.radius``)."""
+    if isinstance(data, dict):
+        items = data.items()
+    elif isinstance(data, list):
+        items = ((str(k), v) for k, v in enumerate(data))
+    else:
+        return {prefix: data}
+    out: dict[str, Any] = {}
+    for k, v in items:
+        out.update(flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+    return out
+
+
+def case_changes(old: dict, new: dict) -> list[str]:
+    """The dotted keys whose values differ between two case dicts (or that only one has)."""
+    a, b = flatten(old), flatten(new)
+    return sorted(k for k in a.keys() | b.keys() if a.get(k, None) != b.get(k, None))
+
+
+def _check_restart(case: Case, written: dict, path: str, log: logging.Logger) -> None:
+    """Refuse a checkpoint written by a case that differs from ``case`` in more than
+    :data:`SAFE_CHANGES`, naming the keys; log the safe changes."""
+    changes = case_changes(written, case.data)
+    unsafe = [k for k in changes if k not in SAFE_CHANGES]
+    if unsafe:
+        raise InputError(
+            "restart",
+            path,
+            f"a checkpoint of this case (it was written with a different {', '.join(unsafe)}; "
+            f"a restart may change only {', '.join(SAFE_CHANGES)})",
+        )
+    flat_old, flat_new = flatten(written), flatten(case.data)
+    for k in changes:
+        log.info(f"restart: {k} = {flat_old.get(k)} -> {flat_new.get(k)}")
+
+
 def _check_folder(out_dir: str) -> None:
     try:
         os.makedirs(out_dir, exist_ok=True)
@@ -251,6 +292,8 @@ def run_case(
     loop: dict[str, Any] = {"next_time": out.every_time}
     if restart:
         data, extra, _ = checkpoint.load(restart, case.physics)
+        if "case_data" in extra:
+            _check_restart(case, json.loads(str(extra["case_data"])), restart, log)
         sim.restore(data, restart)
         job.restore_extra(extra)
         loop["next_time"] = float(extra.get("next_time", loop["next_time"]))
@@ -270,7 +313,8 @@ def run_case(
         job.frames()
 
     def save() -> None:
-        checkpoint.save(ckpt, case.physics, sim.checkpoint(), case.text, {**loop, **job.extra()})
+        extra = {**loop, **job.extra(), "case_data": json.dumps(case.data)}
+        checkpoint.save(ckpt, case.physics, sim.checkpoint(), case.text, extra)
 
     def on_check(_sim) -> None:
         progress.update(sim)

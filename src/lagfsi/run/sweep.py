@@ -115,7 +115,7 @@ def _run_one(
         case = Case.from_dict(case_data, folder)
         summary = run_case(case, run_dir, quiet=True)
         row["status"] = summary["status"]
-        for k in ("iterations", "residual", "steps", "time_s"):
+        for k in ("iterations", "residual", "step", "time_s"):
             if k in summary:
                 row[k] = summary[k]
         row.update(

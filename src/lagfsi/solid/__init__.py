@@ -15,7 +15,13 @@ from .conditions import (
     roller,
 )
 from .forces import ForceEvaluator
-from .integrate import DEFAULT_SAFETY, MAX_COURANT, stable_time_step, verlet_step
+from .integrate import (
+    CHECK_COURANT,
+    DEFAULT_SAFETY,
+    MAX_COURANT,
+    stable_time_step,
+    verlet_step,
+)
 from .material import STEEL, ElasticSolid
 from .model import DX_RANGE, Model, ModelBuilder, SolidOptions
 from .results import (
@@ -45,7 +51,7 @@ from .state import State
 
 __all__ = [
     "BodyForce", "Displacement", "Load", "Pressure", "Traction", "Velocity", "fixed", "roller",
-    "ForceEvaluator", "DEFAULT_SAFETY", "MAX_COURANT", "stable_time_step", "verlet_step",
+    "ForceEvaluator", "CHECK_COURANT", "DEFAULT_SAFETY", "MAX_COURANT", "stable_time_step", "verlet_step",
     "STEEL", "ElasticSolid", "DX_RANGE", "Model", "ModelBuilder", "SolidOptions",
     "contact_pressure", "reaction", "rigid_reaction", "section_average", "strain",
     "strain_energy", "stress", "von_mises",

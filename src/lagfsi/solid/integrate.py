@@ -41,9 +41,13 @@ Array = np.ndarray
 
 #: Default Courant number: dt = DEFAULT_SAFETY * dx / c_P.
 DEFAULT_SAFETY = 0.3
-#: Largest Courant number accepted. The critical value 2/omega_max measured for the solid
-#: options over 2-D and 3-D blocks is above 1.0 (tests/test_integrator.py).
+#: Largest Courant number accepted as input. The critical value 2/omega_max measured for the
+#: solid options over 2-D and 3-D blocks is 1.07-1.19 (tests/solid/test_integrate.py).
 MAX_COURANT = 0.8
+#: The Courant number a running check holds the step to, at the particles' current speeds:
+#: above MAX_COURANT (so that a run started at the input limit can move: dt = 0.8 dx/c_P
+#: passes until a particle reaches c_P/4) and below the measured critical value.
+CHECK_COURANT = 1.0
 
 
 def contact_omega2(model: Model) -> float:

@@ -7,6 +7,7 @@ cause, and the simulation's state is rolled back to the last good check.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -18,8 +19,8 @@ from ..errors import InputError, SimulationError
 from . import rigid_motion as rb
 from .forces import ForceEvaluator
 from .integrate import (
+    CHECK_COURANT,
     DEFAULT_SAFETY,
-    MAX_COURANT,
     Relaxation,
     check_dt,
     constrained_mask,
@@ -130,16 +131,16 @@ class Simulation(Stepper):
         speed = np.sqrt(np.sum(s.v * s.v, axis=1))
         i = int(np.argmax(speed))
         rigid_speed = float(np.max(np.linalg.norm(s.rb_v, axis=1))) if m.rigid else 0.0
-        if self.dt > stable_time_step(m, MAX_COURANT, max(speed[i], rigid_speed)):
+        if self.dt > stable_time_step(m, CHECK_COURANT, max(speed[i], rigid_speed)):
             if rigid_speed > speed[i]:
                 return (
                     f"a rigid body moves at {rigid_speed:.4g} m/s at t = {s.t:.6g} s: the "
-                    f"Courant condition (dt <= {MAX_COURANT} of the stable step at that speed) "
+                    f"Courant condition (dt <= {CHECK_COURANT} of the stable step at that speed) "
                     "is violated; slow the prescribed motion or lower the time step"
                 )
             return (
                 f"particle {i} moves at {speed[i]:.4g} m/s at t = {s.t:.6g} s: the Courant "
-                f"condition dt <= {MAX_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
+                f"condition dt <= {CHECK_COURANT} dx/(c_P + |v|) is violated; the run has most likely "
                 "gone unstable (time step too large, or a load too violent)"
             )
         return None
@@ -167,7 +168,14 @@ class Simulation(Stepper):
         return data
 
     def restore(self, data: dict[str, np.ndarray], path: str = "checkpoint") -> None:
-        """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles)."""
+        """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles, the same
+        stable step; InputError naming ``restart`` otherwise)."""
+        dt = float(data.get("dt", np.nan))
+        if not math.isclose(dt, self.dt, rel_tol=1e-12):
+            raise InputError(
+                "restart", path, f"a checkpoint of this case (its time step {dt:.6g} s is not "
+                f"this case's {self.dt:.6g} s: the stiffness, the masses or dt differ)",
+            )  # fmt: skip
         st = self.state
         for key, value in data.items():
             kind, _, name = key.partition(".")
@@ -182,7 +190,7 @@ class Simulation(Stepper):
                 current[...] = value
             elif kind == "scalar":
                 setattr(st, name, type(getattr(st, name))(value))
-        self.dt = float(data["dt"])
+        self.dt = dt  # the checkpoint's, to the last bit
         if "contacts.x_built" in data:
             self.forces.contacts.x_built = None
             self.forces.contacts.update(data["contacts.x_built"])
