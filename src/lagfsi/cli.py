@@ -268,6 +268,13 @@ def sweep(
         )
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc
+    except KeyboardInterrupt:
+        click.echo(
+            f"interrupted: the runs finished so far are in {out_dir}/results.csv; continue "
+            "with --resume",
+            err=True,
+        )
+        sys.exit(130)
     failed = [r for r in results if r.get("status") == "failed"]
     click.echo(f"{len(results)} runs, {len(failed)} failed: {out_dir}/results.csv")
 

@@ -70,6 +70,8 @@ def test_killed_worker_is_retried_and_resume_skips_finished_runs(tmp_path):
         progress=seen.append,
     )
     assert "3 already complete, 1 to run" in seen[0]
+    lost = [r for r in rows if r.get("lost_attempts")]
+    assert len(lost) == 1 and lost[0]["materials.steel.nu"] == 0.25  # the lost attempt is recorded
     assert len(again) == 4 and all(r["status"] == "converged" for r in again)
 
 
@@ -123,3 +125,54 @@ def test_hertz_study_runs_the_paper_sweep_and_matches_a_direct_run(tmp_path):
     }
     single = run_case(Case.from_dict(apply(base, params)), str(tmp_path / "single"), quiet=True)
     assert res.quantities["R=20.d=30um.P"].value == single["final"]["rigid_disk_force_y_N"]
+
+
+def test_resume_with_other_values_matches_runs_by_their_case_not_their_folder(tmp_path):
+    """Issue: resuming with other values took run_0001 (nu = 0.25) for the new nu = 0.4 and
+    dropped the other finished rows. Runs are keyed by their whole case now."""
+    import csv
+
+    out = str(tmp_path / "sw")
+    sweep(CASE, {"materials.steel.nu": [0.2, 0.25, 0.3]}, out_dir=out, workers=2)
+    seen = []
+    again = sweep(CASE, {"materials.steel.nu": [0.2, 0.4]}, out_dir=out, workers=2,
+                  resume=True, progress=seen.append)  # fmt: skip
+    assert "2 runs, 1 already complete, 1 to run" in seen[0]
+    assert [r["materials.steel.nu"] for r in again] == [0.2, 0.4]
+    assert again[1]["run"] == "run_0003" and again[1]["status"] == "converged"
+    with open(tmp_path / "sw" / "results.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert [float(r["materials.steel.nu"]) for r in table] == [0.2, 0.25, 0.3, 0.4]
+    # the row of nu = 0.4 is its own run, not nu = 0.25's
+    single = run_case(Case.from_dict(apply(tomllib.loads(open(CASE).read()),
+                                           {"materials.steel.nu": 0.4})),
+                      str(tmp_path / "single"), quiet=True)  # fmt: skip
+    assert again[1]["reaction_top_x_N"] == single["final"]["reaction_top_x_N"]
+
+
+def test_a_sweep_folder_is_not_overwritten_without_resume(tmp_path):
+    out = str(tmp_path / "sw")
+    sweep(CASE, {"materials.steel.nu": [0.2]}, out_dir=out, workers=1)
+    with pytest.raises(InputError, match="resume"):
+        sweep(CASE, {"materials.steel.nu": [0.3]}, out_dir=out, workers=1)
+
+
+def test_a_retried_run_continues_from_the_checkpoint_of_its_lost_attempt(tmp_path):
+    """A worker lost mid-run left a checkpoint: the retry continues from it (it used to start
+    again from step 0) and its row records the lost attempt."""
+    from lagfsi.run.sweep import _run_one
+
+    base = tomllib.loads(open(CASES_DIR / "cantilever.toml").read())
+    base["output"].update(every=0, checkpoint_every=100, vtk=False)
+    lost = copy.deepcopy(base)
+    lost["simulation"]["steps"] = 100
+    run_dir = tmp_path / "run_0000"
+    run_case(Case.from_dict(lost), str(run_dir), quiet=True)  # the first attempt got this far
+    (run_dir / ".attempts").write_text("1")
+    whole = copy.deepcopy(base)
+    whole["simulation"]["steps"] = 200
+    row = _run_one(whole, str(CASES_DIR), str(run_dir), {"simulation.steps": 200}, "k")
+    assert row["status"] == "finished" and row["lost_attempts"] == 1
+    assert row["continued_from_step"] == 100 and "checkpoint" in row["note"]
+    ref = run_case(Case.from_dict(whole), str(tmp_path / "ref"), quiet=True)
+    assert row["probe_tip_uy_m"] == ref["final"]["probe_tip_uy_m"]  # bit for bit

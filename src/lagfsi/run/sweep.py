@@ -5,9 +5,16 @@ product of the values (or the rows of a CSV table) on a Dask ``LocalCluster`` si
 machine, or on an existing cluster (``scheduler="tcp://host:8786"``). Each run writes its own
 output folder ``run_NNNN`` (see :mod:`lagfsi.run`); the sweep writes ``results.csv`` and
 ``results.json`` (parameters, the run's summary numbers, wall time, status) after every
-finished run, atomically. A run that raises is recorded as failed and the sweep goes on; a run
-whose worker dies is retried once on another worker; an interrupted sweep resumed with
-``resume=True`` skips runs whose ``summary.json`` is already complete.
+finished run, atomically.
+
+Each run is keyed by a hash of its whole case (the base case with the run's values set), kept
+in its folder's ``sweep_row.json``. ``resume=True`` reuses a finished run only when its key
+matches, wherever its folder is, and runs everything else in a free folder: a sweep resumed
+with other values never takes one run for another, and the results table keeps every finished
+run of the folder, old and new. Without ``resume`` a folder that already holds a sweep is
+refused. A run that raises is recorded as failed and the sweep goes on; a run whose worker
+dies is retried once on another worker, which continues from the run's checkpoint if it wrote
+one, and the row says that an attempt was lost.
 
 Keys are dotted paths into the case file (list items by index): ``simulation.dx``,
 ``bodies.0.shape.radius``, ``conditions.1.traction.1``. Values are TOML scalars.
@@ -15,8 +22,11 @@ Keys are dotted paths into the case file (list items by index): ``simulation.dx`
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import csv
+import glob
+import hashlib
 import io
 import itertools
 import json
@@ -103,18 +113,40 @@ def apply(data: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def run_key(case_data: dict[str, Any]) -> str:
+    """The key of a run: a hash of its whole case (the values of every key, in any order)."""
+    text = json.dumps(case_data, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 def _run_one(
-    case_data: dict[str, Any], folder: str, run_dir: str, params: dict[str, Any]
+    case_data: dict[str, Any], folder: str, run_dir: str, params: dict[str, Any], key: str = ""
 ) -> dict[str, Any]:
-    """One sweep task (runs on a worker): build, run, summarise; errors become a failed row."""
+    """One sweep task (runs on a worker): build, run, summarise; errors become a failed row. A
+    second attempt at the same run (its first worker was lost) continues from the run's
+    checkpoint, if the first wrote one, and the row records the lost attempt."""
     from .common import run_case
 
     t0 = time.perf_counter()
-    row: dict[str, Any] = {"run": os.path.basename(run_dir), **params}
+    row: dict[str, Any] = {"run": os.path.basename(run_dir), "key": key, **params}
+    os.makedirs(run_dir, exist_ok=True)
+    marker = os.path.join(run_dir, ".attempts")
+    attempts = 1 + (int(open(marker).read() or 0) if os.path.exists(marker) else 0)
+    write_text_atomic(marker, str(attempts))
+    restart = None
+    if attempts > 1:
+        ckpt = os.path.join(run_dir, "checkpoint.npz")
+        restart = ckpt if os.path.exists(ckpt) else None
+        row["lost_attempts"] = attempts - 1
+        row["note"] = f"{attempts - 1} earlier attempt(s) stopped with their worker; " + (
+            "continued from the run's checkpoint" if restart else "no checkpoint: from t = 0"
+        )
     try:
         case = Case.from_dict(case_data, folder)
-        summary = run_case(case, run_dir, quiet=True)
+        summary = run_case(case, run_dir, restart=restart, quiet=True)
         row["status"] = summary["status"]
+        if restart:
+            row["continued_from_step"] = summary["restarted_from"]["step"]
         for k in ("iterations", "residual", "step", "time_s"):
             if k in summary:
                 row[k] = summary[k]
@@ -128,17 +160,17 @@ def _run_one(
     return row
 
 
-def _complete(run_dir: str) -> dict[str, Any] | None:
+def _row(run_dir: str) -> dict[str, Any] | None:
+    """The recorded row of a run folder, or None."""
     path = os.path.join(run_dir, "sweep_row.json")
     if not os.path.exists(path):
         return None
     with open(path) as fh:
-        row = json.load(fh)
-    return row if row.get("status") in DONE else None
+        return json.load(fh)
 
 
 def write_results(out_dir: str, rows: list[dict[str, Any]]) -> None:
-    """results.csv and results.json, atomically, rows in run order."""
+    """results.csv and results.json, atomically: every recorded run, in folder order."""
     rows = sorted(rows, key=lambda r: r["run"])
     write_text_atomic(
         os.path.join(out_dir, "results.json"), json.dumps(rows, indent=2, default=float)
@@ -180,15 +212,40 @@ def sweep(
         except InputError as exc:
             raise InputError(f"sweep run {k} ({runs[k]})", exc.value, exc.allowed) from None
     os.makedirs(out_dir, exist_ok=True)
-    run_dirs = [os.path.join(out_dir, f"run_{k:04d}") for k in range(len(runs))]
-    results: list[dict[str, Any]] = []
+    keys = [run_key(c) for c in cases]
+    recorded = {
+        os.path.basename(d): _row(d) for d in sorted(glob.glob(os.path.join(out_dir, "run_*")))
+    }
+    recorded = {name: row for name, row in recorded.items() if row is not None}
+    if recorded and not resume:
+        raise InputError(
+            "sweep folder", out_dir, f"a new folder, or resume to continue the sweep in it (it "
+            f"holds {len(recorded)} recorded runs)",
+        )  # fmt: skip
+    finished = {r.get("key"): r for r in recorded.values() if r.get("status") in DONE}
+    run_dirs: list[str] = []
+    taken = set(recorded)
     todo = []
-    for k, rd in enumerate(run_dirs):
-        done = _complete(rd) if resume else None
-        if done is not None:
-            results.append(done)
-        else:
-            todo.append(k)
+    results_of_plan: dict[int, dict[str, Any]] = {}
+    for k, key in enumerate(keys):
+        if key in finished:
+            results_of_plan[k] = finished[key]
+            run_dirs.append(os.path.join(out_dir, finished[key]["run"]))
+            continue
+        index = k
+        while (
+            f"run_{index:04d}" in taken and recorded.get(f"run_{index:04d}", {}).get("key") != key
+        ):
+            index += 1
+        name = f"run_{index:04d}"
+        taken.add(name)
+        run_dirs.append(os.path.join(out_dir, name))
+        todo.append(k)
+    # every recorded run of the folder stays in the table (a rerun replaces its own row)
+    results: list[dict[str, Any]] = list(recorded.values())
+    for k in todo:  # a fresh count of attempts for the runs scheduled now
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(os.path.join(run_dirs[k], ".attempts"))
     say(f"sweep: {len(runs)} runs, {len(runs) - len(todo)} already complete, {len(todo)} to run")
     import dask
 
@@ -213,6 +270,7 @@ def sweep(
                     str(base.folder),
                     run_dirs[k],
                     runs[k],
+                    keys[k],
                     key=f"lagfsi-run-{k:04d}-{time.time_ns()}",
                     retries=0,
                 ): k
@@ -227,6 +285,7 @@ def sweep(
                 except Exception as exc:  # noqa: BLE001 - the worker died twice
                     row = {
                         "run": os.path.basename(run_dirs[k]),
+                        "key": keys[k],
                         **runs[k],
                         "status": "failed",
                         "error": f"worker lost: {type(exc).__name__}: {exc}",
@@ -235,7 +294,8 @@ def sweep(
                 write_text_atomic(
                     os.path.join(run_dirs[k], "sweep_row.json"), json.dumps(row, default=float)
                 )
-                results.append(row)
+                results = [r for r in results if r["run"] != row["run"]] + [row]
+                results_of_plan[k] = row
                 failures += row["status"] == "failed"
                 write_results(out_dir, results)
                 wall = time.perf_counter() - t0
@@ -246,4 +306,4 @@ def sweep(
             if cluster is not None:
                 cluster.close()
     write_results(out_dir, results)
-    return sorted(results, key=lambda r: r["run"])
+    return [results_of_plan[k] for k in sorted(results_of_plan)]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
 import tempfile
 import time
 
@@ -41,6 +42,7 @@ def hertz_study(out_dir: str | None = None, workers: int = 2) -> CaseResult:
         for R in RADII
     ]
     settings = {"rigid_bodies.0.motion.displacement.1": [-d for d in INDENTATIONS]}
+    shutil.rmtree(folder, ignore_errors=True)  # the study's own folder: computed afresh
     results = sweep(str(CASES_DIR / "hertz.toml"), settings, rows, folder, workers=workers)
     res = CaseResult("hertz_study")
     res.parameters = {
