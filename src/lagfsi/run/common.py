@@ -142,13 +142,15 @@ def _logger(out_dir: str, quiet: bool) -> logging.Logger:
 
 class Progress:
     """One progress line format for every run: step, simulated time, step size, wall time and
-    the ETA from the fraction of the goal done, at most every PROGRESS_SECONDS."""
+    the ETA, at most every PROGRESS_SECONDS. The ETA is measured from the first step on, which
+    it leaves out: that one compiles the step's kernels on a first run."""
 
     def __init__(self, log: logging.Logger, goal: tuple[int | None, float | None], sim) -> None:
         self.log, (self.steps, self.end_time) = log, goal
         self.start = time.perf_counter()
         self.step0, self.t0 = sim.step, sim.t
         self.last = -math.inf
+        self.warm = False  # the reference is taken after the first step
 
     def fraction(self, sim) -> float:
         if self.steps is not None and self.steps > self.step0:
@@ -159,6 +161,10 @@ class Progress:
 
     def update(self, sim, force: bool = False) -> None:
         now = time.perf_counter()
+        first = not self.warm
+        if first:  # the first step (compiled on a first run) is not the pace of the rest
+            self.log.info(f"first step done in {now - self.start:.2f} s")
+            self.warm, self.start, self.step0, self.t0 = True, now, sim.step, sim.t
         if not force and now - self.last < PROGRESS_SECONDS:
             return
         self.last = now
@@ -175,16 +181,20 @@ class Progress:
 
 
 class Interrupts:
-    """Ctrl-C (SIGINT) and SIGTERM while a case runs: the first one is noted and
-    :meth:`check` (called after every step) raises KeyboardInterrupt, so the run stops between
-    two steps with a whole state to checkpoint; a second one raises at once (mid-step: no
-    checkpoint is written then, the last one is kept). Handlers are restored on exit."""
+    """Ctrl-C (SIGINT) and SIGTERM while a case runs. Once the run steps (``deferred``) the
+    first one is noted and :meth:`check` (called after every step) raises KeyboardInterrupt,
+    so the run stops between two steps with a whole state to checkpoint; a second one raises
+    at once (mid-step: no checkpoint is written then, the last one is kept). While the run is
+    set up (building, compiling) a signal raises at once. Handlers are restored on exit; they
+    are installed only in the main thread (a Dask worker's runs take no signals)."""
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
     def __init__(self) -> None:
         self.pending = False
         self.clean = False  # True when the interrupt was raised between steps
+        #: False while a run is set up (a signal raises at once), True once it steps
+        self.deferred = False
 
     def __enter__(self) -> Interrupts:
         self.previous = []
@@ -201,7 +211,7 @@ class Interrupts:
                 signal.signal(sig, handler)
 
     def _note(self, signum, frame) -> None:
-        if self.pending:
+        if self.pending or not self.deferred:
             raise KeyboardInterrupt
         self.pending = True
 
@@ -274,6 +284,16 @@ def _check_folder(out_dir: str) -> None:
         ) from None
 
 
+def _interrupted_by_a_signal(exc: BaseException) -> bool:
+    """True for a KeyboardInterrupt, or a SystemError that one caused (a signal handler that
+    raised while compiled code was returning)."""
+    while exc is not None:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def run_case(
     case: Case, out_dir: str, restart: str | None = None, quiet: bool = False
 ) -> dict[str, Any]:
@@ -282,13 +302,44 @@ def run_case(
     checkpoint, the last frame and the summary."""
     _check_folder(out_dir)
     log = _logger(out_dir, quiet)
-    job = PhysicsRun.KINDS[case.physics](case, out_dir, log)
+    summary: dict[str, Any] = {"case": case.data, "physics": case.physics, "status": "running"}
+    t_setup = time.perf_counter()
+
+    def write_summary() -> None:
+        text = json.dumps(_json(summary), indent=2, allow_nan=False)
+        write_text_atomic(os.path.join(out_dir, "summary.json"), text)
+
+    # Ctrl-C / SIGTERM are ours for the whole run: while it is set up (building, compiling) a
+    # signal stops it at once; once it steps, the first one stops it at the end of the step
+    with Interrupts() as stop:
+        log.info(
+            f"setting up {case.name} ({case.physics}); the kernels compile on the first run "
+            "and load from a cache after that"
+        )
+        try:
+            job = PhysicsRun.KINDS[case.physics](case, out_dir, log)
+        except BaseException as exc:
+            if not _interrupted_by_a_signal(exc):
+                raise
+            log.info("interrupted while setting up: nothing run, no checkpoint written")
+            summary.update(status="interrupted", step=0, time_s=0.0,
+                           setup_s=time.perf_counter() - t_setup)  # fmt: skip
+            write_summary()
+            raise KeyboardInterrupt from None
+        setup_s = time.perf_counter() - t_setup
+        log.info(f"set up in {setup_s:.1f} s (compile included)")
+        stop.deferred = True
+        return _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary)
+
+
+def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary):
+    """The run of a set-up ``job`` (:func:`run_case`'s second half)."""
     sim, out = job.sim, case.spec.output
     series = Series(os.path.join(out_dir, "series.csv"), job.columns)
     ckpt = os.path.join(out_dir, "checkpoint.npz")
     t0 = time.perf_counter()
-    summary: dict[str, Any] = {"case": case.data, "physics": case.physics, **job.describe()}
-    summary["status"] = "running"
+    summary.update(job.describe())
+    summary["setup_s"] = setup_s
     loop: dict[str, Any] = {"next_time": out.every_time}
     if restart:
         data, extra, _ = checkpoint.load(restart, case.physics)
@@ -302,7 +353,6 @@ def run_case(
         summary["restarted_from"] = {"file": restart, "step": sim.step, "t_s": sim.t}
         log.info(f"restarted from {restart} at step {sim.step}, t = {sim.t:.6g} s")
     progress = Progress(log, job.goal(), sim)
-    stop = Interrupts()
     written = [-1]
 
     def output() -> None:
@@ -333,15 +383,23 @@ def run_case(
     def finish(status: str) -> None:
         summary.update(status=status, step=sim.step, time_s=sim.t, final=series.last(),
                        wall_time_s=time.perf_counter() - t0, **job.describe())  # fmt: skip
-        text = json.dumps(_json(summary), indent=2, allow_nan=False)
-        write_text_atomic(os.path.join(out_dir, "summary.json"), text)
+        write_summary()
 
     if sim.step == 0 and job.initial_frame:
         output()
     try:
-        with stop:
-            status = job.run(on_step, on_check)
-    except KeyboardInterrupt:
+        stop.check()  # a signal that came while the run was set up
+        status = job.run(on_step, on_check)
+    except BaseException as exc:
+        if isinstance(exc, SimulationError):
+            save()  # the simulation rolled back to its last good state: keep it
+            output()
+            summary["error"] = str(exc)
+            log.info(f"run stopped: {exc}; last good state written to {ckpt} and the output series")
+            finish("failed")
+            raise
+        if not _interrupted_by_a_signal(exc):
+            raise
         if stop.clean:  # a whole step: keep it (checkpoint) and show it (frame, series row)
             save()
             output()
@@ -352,16 +410,12 @@ def run_case(
                 f"the last one in {ckpt}, if any, is kept"
             )
         finish("interrupted")
-        raise
-    except SimulationError as exc:
-        save()  # the simulation rolled back to its last good state: keep it
-        output()
-        summary["error"] = str(exc)
-        log.info(f"run stopped: {exc}; last good state written to {ckpt} and the output series")
-        finish("failed")
-        raise
+        raise KeyboardInterrupt from None
     output()
     progress.update(sim, force=True)
     finish(status)
-    log.info(f"done: {status}, {summary['wall_time_s']:.2f} s; output in {out_dir}")
+    log.info(
+        f"done: {status} in {setup_s + summary['wall_time_s']:.2f} s (set-up and compile "
+        f"{setup_s:.2f} s, the run {summary['wall_time_s']:.2f} s); output in {out_dir}"
+    )
     return summary

@@ -212,8 +212,8 @@ class Simulation(Stepper):
         state). Free rigid bodies are refused (they need a dynamic run).
         Stops when ||f_free|| <= tol * ||f_load||, f_load being the forces on the prescribed
         components (reactions), the applied loads and the rigid contact forces. Returns the
-        iterations used. ``callback(sim)`` runs at every check (each ``check_every``
-        iterations): a runner's progress and interrupts.
+        iterations used. ``callback(sim)`` runs every 10 iterations, with the residual: a
+        runner's progress and interrupts.
         """
         if not (0 < tol < 1):
             raise InputError("tol", tol, "a relative tolerance in (0, 1)")
@@ -227,12 +227,12 @@ class Simulation(Stepper):
             it += 1
             if it % 10 == 0:
                 res = self._residual()
+                if callback is not None:
+                    callback(self)
             if it % self.check_every == 0:
                 if not np.all(np.isfinite(s.u)):
                     self.fail(f"dynamic relaxation diverged at iteration {it}")
                 self.keep_good()
-                if callback is not None:
-                    callback(self)
         res = self._residual()
         s.v[:] = 0.0
         info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)

@@ -1,0 +1,134 @@
+"""Real signals to a real `lagfsi run`: every run type (solid dynamic, solid static, fluid,
+coupled) stops within about a second of SIGINT or SIGTERM, writes its checkpoint, a frame and
+its summary, and exits non-zero; a signal while the run is still being set up stops it too,
+with a summary and without a traceback."""
+
+from __future__ import annotations
+
+import copy
+import json
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+
+import pytest
+
+from lagfsi.validation.cases import data as builtin_case_dict
+
+#: Seconds from the signal to the process's exit that the test accepts (a step of these cases
+#: takes milliseconds; the rest is writing the checkpoint, a frame and the summary).
+STOP_WITHIN_S = 3.0
+
+
+def _toml(d) -> str:
+    def val(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, dict):
+            return "{ " + ", ".join(f"{k} = {val(x)}" for k, x in v.items()) + " }"
+        if isinstance(v, list):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        return repr(v)
+
+    out = []
+    for table, body in d.items():
+        if isinstance(body, list):
+            for item in body:
+                out.append(f"[[{table}]]")
+                out += [f"{k} = {val(v)}" for k, v in item.items()]
+        elif isinstance(body, dict) and all(isinstance(v, dict) for v in body.values()) and body:
+            for name, sub in body.items():
+                out.append(f"[{table}.{name}]")
+                out += [f"{k} = {val(v)}" for k, v in sub.items()]
+        else:
+            out.append(f"[{table}]")
+            out += [f"{k} = {val(v)}" for k, v in body.items()]
+    text = "\n".join(out) + "\n"
+    assert tomllib.loads(text) == d
+    return text
+
+
+def long_cases() -> dict[str, dict]:
+    """One long run of each type (far longer than the test waits)."""
+    solid = copy.deepcopy(builtin_case_dict("cantilever"))
+    solid["simulation"]["steps"] = 10_000_000
+    solid["output"].update(every=100_000, checkpoint_every=0)
+    static = copy.deepcopy(builtin_case_dict("cantilever"))  # bending: a slow relaxation
+    static["simulation"] = {"dim": 2, "dx": 0.00125, "mode": "static", "tol": 1e-14,
+                            "max_iter": 100_000_000}  # fmt: skip
+    static["bodies"][0]["shape"]["counts"] = [160, 16]
+    static["output"] = {"reactions": ["clamp"]}
+    fluid = copy.deepcopy(builtin_case_dict("dambreak"))
+    fluid["simulation"]["dx"] = 0.01
+    fluid["simulation"]["end_time"] = 1000.0
+    fluid["output"] = {"every": 100_000}
+    fsi = copy.deepcopy(builtin_case_dict("vessel"))
+    fsi["simulation"]["steps"] = 10_000_000
+    fsi["output"] = {"every": 100_000}
+    return {"solid": solid, "static": static, "fluid": fluid, "fsi": fsi}
+
+
+CASES = long_cases()
+
+
+def _start(tmp_path, name: str):
+    path = tmp_path / f"{name}.toml"
+    path.write_text(_toml(CASES[name]))
+    out = tmp_path / f"out_{name}"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "lagfsi.cli", "run", str(path), "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    return proc, out
+
+
+def _wait_for(path, text: str, proc, timeout: float = 120.0) -> None:
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout:
+        if path.exists() and text in path.read_text():
+            return
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    raise AssertionError(f"{text!r} never appeared in {path}")
+
+
+def _stop(proc, signum) -> float:
+    t0 = time.perf_counter()
+    proc.send_signal(signum)
+    proc.wait(timeout=60)
+    return time.perf_counter() - t0
+
+
+@pytest.mark.parametrize("name, signum", [("solid", signal.SIGTERM), ("static", signal.SIGINT),
+                                          ("fluid", signal.SIGTERM), ("fsi", signal.SIGINT)])  # fmt: skip
+def test_a_signal_stops_every_run_type_with_its_outputs(tmp_path, name, signum):
+    proc, out = _start(tmp_path, name)
+    _wait_for(out / "run.log", "first step done", proc)
+    time.sleep(0.3)  # well into the stepping
+    took = _stop(proc, signum)
+    stderr = proc.stderr.read()
+    assert proc.returncode == 130, stderr
+    assert took < STOP_WITHIN_S, f"{name} took {took:.2f} s to stop"
+    assert "Traceback" not in stderr and "checkpoint" in stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and summary["step"] > 0
+    assert (out / "checkpoint.npz").exists()
+    frames = sorted(p.name for p in out.glob("*.vtu"))
+    assert any(f"{summary['step']:08d}" in f for f in frames), frames  # the state it stopped at
+    assert "interrupted at step" in (out / "run.log").read_text()
+
+
+def test_a_signal_while_the_run_is_set_up_stops_it_cleanly(tmp_path):
+    proc, out = _start(tmp_path, "fsi")
+    _wait_for(out / "run.log", "setting up", proc)
+    took = _stop(proc, signal.SIGTERM)
+    stderr = proc.stderr.read()
+    assert proc.returncode == 130 and "Traceback" not in stderr, stderr
+    assert took < STOP_WITHIN_S
+    assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
