@@ -187,3 +187,11 @@ def test_a_checkpoint_with_another_time_step_is_refused(tmp_path):
     other = Simulation(Case.from_dict(BASE).build(), safety=0.2, log=None)
     with pytest.raises(Err, match="time step"):
         other.restore(data)
+
+
+def test_the_set_up_and_compile_are_said_and_timed_apart(tmp_path):
+    summary = run_case(_case(100), str(tmp_path), quiet=True)
+    log = (tmp_path / "run.log").read_text()
+    assert "the kernels compile on the first run" in log and "set up in" in log
+    assert "first step done in" in log and "set-up and compile" in log
+    assert summary["setup_s"] > 0 and summary["wall_time_s"] > 0

@@ -8,7 +8,7 @@ physics from ``[simulation] physics``: :class:`SolidCase`, :class:`FluidCase` or
 
 from .fluid import FluidCase
 from .fsi import FSICase
-from .schema import Case
+from .schema import Case, PointsShape, build_shape
 from .solid import SolidCase
 
-__all__ = ["Case", "FSICase", "FluidCase", "SolidCase"]
+__all__ = ["Case", "FSICase", "FluidCase", "PointsShape", "SolidCase", "build_shape"]

@@ -361,7 +361,9 @@ class FluidBuilder:
         self.period[axis] = upper - lower
         return self
 
-    def _tank_walls(self, layers_default: int) -> list[tuple[str, Box, None]]:
+    def tank_walls(self, layers_default: int) -> list[tuple[str, Box, None]]:
+        """The walls (name, Box, None) of the added tanks, ``layers_default`` particle layers
+        thick where a tank gives no ``layers``."""
         out = []
         for k, (lo, hi, layers, top) in enumerate(self.tanks):
             n = layers_default if layers is None else int(layers)
@@ -403,7 +405,7 @@ class FluidBuilder:
         if not self.fluid_parts:
             raise InputError("fluid", [], "at least one add_fluid")
         h = opts.h_dx * self.dx
-        walls = list(self.walls) + self._tank_walls(int(math.ceil(2.0 * opts.h_dx - 1e-9)))
+        walls = list(self.walls) + self.tank_walls(int(math.ceil(2.0 * opts.h_dx - 1e-9)))
         xf = np.concatenate([f[0] for f in self.fluid_parts])
         vf = np.concatenate([f[1] for f in self.fluid_parts])
         rf = np.concatenate([f[2] for f in self.fluid_parts])

@@ -36,6 +36,7 @@ import numpy as np
 from ..case import Case
 from ..errors import InputError, SimulationError
 from ..io import checkpoint, write_text_atomic
+from .estimate import check_fits
 
 #: Seconds between progress lines.
 PROGRESS_SECONDS = 5.0
@@ -317,6 +318,8 @@ def run_case(
             "and load from a cache after that"
         )
         try:
+            size = check_fits(case)  # before anything is built
+            log.info(f"{size.particles:,} particles, about {size.bytes / 2**30:.2g} GiB estimated")
             job = PhysicsRun.KINDS[case.physics](case, out_dir, log)
         except BaseException as exc:
             if not _interrupted_by_a_signal(exc):

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..case import Case
-from ..solid import stable_time_step
+from ..solid import DEFAULT_SAFETY, check_dt
+from .estimate import available_memory, case_size
 
 #: Measured throughput of the bonded solid, particle-updates per second on 2 cores
 #: (benchmarks/solid_throughput.py, 3-D, 10k particles: 1.27e6). Used for the estimate only.
@@ -18,17 +19,63 @@ FLUID_UPDATES_PER_S = 1.3e6
 STATE_VECTORS, STATE_TENSORS = 7, 3
 
 
+#: Particles above which ``lagfsi info`` describes a case from its tables alone (no build).
+BUILD_LIMIT = 2_000_000
+
+
 def describe_case(case: Case) -> str:
-    """Particle counts, time step, run-time and memory estimates, and the chosen methods."""
+    """Particle counts, time step, run-time and memory estimates, and the chosen methods. A
+    case of more than :data:`BUILD_LIMIT` particles is described from its tables, unbuilt."""
+    size = case_size(case)
+    avail = available_memory()
+    memory = (
+        f"estimated peak memory of a run: {size.bytes / 2**30:.3g} GiB"
+        + (f" ({avail / 2**30:.3g} GiB available)" if avail is not None else "")
+        + ("; it does not fit: a run is refused" if avail is not None and size.bytes > avail
+           else "")
+    )  # fmt: skip
+    if size.particles > BUILD_LIMIT:
+        return describe_unbuilt(case, size, memory)
     if case.physics == "fluid":
-        return describe_fluid_case(case)
+        return describe_fluid_case(case) + "\n" + memory
     if case.physics == "fsi":
-        return describe_fsi_case(case)
+        return describe_fsi_case(case) + "\n" + memory
+    return describe_solid_case(case) + "\n" + memory
+
+
+def describe_unbuilt(case: Case, size, memory: str) -> str:
+    """A large case from its tables: counts, the acoustic time step, steps, run time, memory."""
+    s = case.spec.simulation
+    counts = ", ".join(f"{v:,} {k}" for k, v in size.counts.items())
+    lines = [f"case: {case.name}",
+             f"{size.particles:,} particles ({counts}), estimated from the tables without "
+             f"building them ({s.dim}-D, dx = {s.dx:g} m)"]  # fmt: skip
+    if "solid" in size.counts:
+        c_p = max(m.p_wave_speed(getattr(s, "plane", "strain") if s.dim == 2 else "3d")
+                  for m in case.spec.materials.values())  # fmt: skip
+        dt = DEFAULT_SAFETY * s.dx / c_p if getattr(s, "dt", None) is None else s.dt
+        lines.append(f"solid: c_P = {c_p:.1f} m/s, stable dt about {dt:.4g} s (without rigid "
+                     "contact; the run computes it exactly)")  # fmt: skip
+    if "fluid" in size.counts:
+        o, q = case.spec.fluid, case.spec.liquid
+        h = o.h_dx * s.dx
+        lines.append(f"fluid: c0 = {q.c0:.4g} m/s, acoustic step {o.cfl * h / q.c0:.4g} s at rest")
+    rate = SOLID_UPDATES_PER_S if case.physics == "solid" else FLUID_UPDATES_PER_S
+    steps = getattr(s, "steps", None)
+    if steps is not None:
+        lines.append(f"run: {steps} steps; estimated run time {size.particles * steps / rate:.3g} s "
+                     f"at {rate:.2g} particle-updates/s")  # fmt: skip
+    lines.append(memory)
+    return "\n".join(lines)
+
+
+def describe_solid_case(case: Case) -> str:
+    """A solid case, built: counts, conditions, the time step, run-time and memory estimates."""
     model = case.build()
     s = case.spec.simulation
     d = model.dim
     c_p = max(m.p_wave_speed(model.plane) for m in model.materials)
-    dt = s.dt if s.dt is not None else stable_time_step(model, s.safety)
+    dt = check_dt(model, s.dt, s.safety)  # the run's own check: a dt it refuses is refused here
     model_bytes = sum(v.nbytes for v in vars(model).values() if isinstance(v, np.ndarray))
     state_bytes = model.n * 8 * (STATE_VECTORS * d + STATE_TENSORS * d * d)
     total = model_bytes + state_bytes

@@ -19,6 +19,7 @@ from .integrate import (
     CHECK_COURANT,
     DEFAULT_SAFETY,
     MAX_COURANT,
+    check_dt,
     stable_time_step,
     verlet_step,
 )
@@ -51,7 +52,7 @@ from .state import State
 
 __all__ = [
     "BodyForce", "Displacement", "Load", "Pressure", "Traction", "Velocity", "fixed", "roller",
-    "ForceEvaluator", "CHECK_COURANT", "DEFAULT_SAFETY", "MAX_COURANT", "stable_time_step", "verlet_step",
+    "ForceEvaluator", "CHECK_COURANT", "DEFAULT_SAFETY", "MAX_COURANT", "check_dt", "stable_time_step", "verlet_step",
     "STEEL", "ElasticSolid", "DX_RANGE", "Model", "ModelBuilder", "SolidOptions",
     "contact_pressure", "reaction", "rigid_reaction", "section_average", "strain",
     "strain_energy", "stress", "von_mises",
