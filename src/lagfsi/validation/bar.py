@@ -322,7 +322,8 @@ def shear(out_dir: str | None = None) -> CaseResult:
         r["tau_reaction"],
         ref,
         None,
-        "grip force / grip area: lower, since the free x-ends carry no shear",
+        "grip force / grip area: high, since with one-layer grips the grip particles' cut bond "
+        "families overstate the force they pass on (the mid-length stress is unaffected)",
     )
     res.add(
         "paper.tau",

@@ -1,13 +1,37 @@
-"""The validation report: Markdown (and a plain HTML copy) with the table of every case and
-the PNG plots the cases drew, the paper's own figures beside ours where it gives them."""
+"""The validation report: Markdown, and the same rendered as an HTML page (markdown-it-py:
+tables as tables, the PNG plots inline), with the table of every case and the plots the cases
+drew, the paper's own figures beside ours where it gives them."""
 
 from __future__ import annotations
 
 import html
 import os
 
+from markdown_it import MarkdownIt
+
 from ..io import write_text_atomic
 from .report import CaseResult, format_table
+
+#: The page around the rendered report: readable tables, pictures no wider than the page.
+PAGE = """<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>
+body {{ font-family: sans-serif; max-width: 75em; margin: 2em auto; padding: 0 1em; }}
+table {{ border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }}
+th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }}
+th {{ background: #eee; }}
+img {{ max-width: 100%; }}
+code {{ background: #f4f4f4; }}
+</style></head>
+<body>
+{body}</body></html>
+"""
+
+
+def to_html(md: str, title: str = "lagfsi validation report") -> str:
+    """The Markdown ``md`` as a whole HTML page (CommonMark with tables; raw HTML escaped)."""
+    body = MarkdownIt("commonmark", {"html": False}).enable("table").render(md)
+    return PAGE.format(title=html.escape(title), body=body)
 
 
 def write_report(results: list[CaseResult], folder: str, summary: str | None = None) -> str:
@@ -41,11 +65,7 @@ def write_report(results: list[CaseResult], folder: str, summary: str | None = N
     md = "\n".join(parts) + "\n"
     path = os.path.join(folder, "report.md")
     write_text_atomic(path, md)
-    write_text_atomic(
-        os.path.join(folder, "report.html"),
-        "<!doctype html><meta charset='utf-8'><title>lagfsi validation</title>"
-        f"<pre>{html.escape(md)}</pre>",
-    )
+    write_text_atomic(os.path.join(folder, "report.html"), to_html(md))
     return path
 
 
