@@ -52,14 +52,21 @@ def main() -> None:
 @click.option(
     "--quiet", is_flag=True, help="No progress on the terminal (the log file still gets it)."
 )
-def run(case_file: str, out_dir: str | None, restart: str | None, quiet: bool) -> None:
+@click.option(
+    "--overwrite", is_flag=True, help="Replace the files of an earlier run in the output folder."
+)
+def run(
+    case_file: str, out_dir: str | None, restart: str | None, quiet: bool, overwrite: bool
+) -> None:
     """Run a case file (TOML, or a built-in case by name): ParaView series, CSV series,
     checkpoints, log and summary."""
     from .run import run_case
 
     try:
         out_dir = out_dir or os.path.join("out", _case_path(case_file).stem)
-        summary = run_case(_load(case_file), out_dir, restart=restart, quiet=quiet)
+        summary = run_case(
+            _load(case_file), out_dir, restart=restart, quiet=quiet, overwrite=overwrite
+        )
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc
     except SimulationError as exc:

@@ -119,3 +119,20 @@ def test_shapes_from_case_match_the_api(tmp_path):
     assert abs(ring - np.pi * (0.2**2 - 0.1**2) / 0.01**2) < 0.03 * ring
     assert np.sum(model.body_of == 2) == 4
     assert pathlib.Path(tmp_path / "pts.csv").exists()
+
+
+def test_a_typo_is_named_first_with_the_closest_key_and_booleans_are_strict():
+    import pytest as _pytest
+
+    from lagfsi.errors import InputError as _Err
+
+    d = copy.deepcopy(BASE)
+    d["simulation"]["dxx"] = d["simulation"].pop("dx")  # the typo hides the required dx
+    with _pytest.raises(_Err) as exc:
+        Case.from_dict(d)
+    assert exc.value.field == "case.simulation.dxx" and "did you mean 'dx'" in str(exc.value)
+    d = copy.deepcopy(BASE)
+    d["output"] = {"vtk": "no"}
+    with _pytest.raises(_Err) as exc:
+        Case.from_dict(d)
+    assert exc.value.field == "case.output.vtk" and "true or false" in str(exc.value)

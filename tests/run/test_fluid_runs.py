@@ -263,3 +263,15 @@ def test_fluid_restart_from_a_wrong_file_is_a_clear_input_error(tmp_path):
         run_case(Case.load(CASES_DIR / "shear.toml"), str(tmp_path / "s"),
                  restart=str(other / "checkpoint.npz"), quiet=True)  # fmt: skip
     assert exc.value.field == "restart"
+
+
+def test_the_summary_is_strict_json(tmp_path):
+    """The viscous step limit of an inviscid fluid is infinite: the summary writes it as null
+    (strict parsers refuse Infinity)."""
+    _, summary = _short_run(tmp_path, steps=2, every=0)
+
+    def refuse(name):
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    data = json.loads((tmp_path / "summary.json").read_text(), parse_constant=refuse)
+    assert data["dt_limits_s"]["viscous"] is None

@@ -195,3 +195,38 @@ def test_the_set_up_and_compile_are_said_and_timed_apart(tmp_path):
     assert "the kernels compile on the first run" in log and "set up in" in log
     assert "first step done in" in log and "set-up and compile" in log
     assert summary["setup_s"] > 0 and summary["wall_time_s"] > 0
+
+
+def test_a_folder_with_another_run_is_refused_unless_overwritten(tmp_path):
+    out = tmp_path / "run"
+    run_case(_case(300, every=10), str(out), quiet=True)
+    assert len(list(out.glob("*.vtu"))) == 31
+    with pytest.raises(InputError) as exc:
+        run_case(_case(20, every=10), str(out), quiet=True)
+    assert exc.value.field == "output folder" and "--overwrite" in str(exc.value)
+    res = CliRunner().invoke(main, ["run", str(CASES_DIR / "shear.toml"), "--out", str(out)])
+    assert res.exit_code != 0 and "--overwrite" in res.output
+    run_case(_case(20, every=10), str(out), quiet=True, overwrite=True)
+    assert sorted(p.name for p in out.glob("*.vtu")) == [
+        f"particles_{k:08d}.vtu" for k in (0, 10, 20)
+    ]  # no stale frame of the earlier run
+
+
+def test_a_restart_removes_stale_frames_and_temporary_files(tmp_path):
+    out = tmp_path / "run"
+    run_case(_case(300, every=100, checkpoint_every=200), str(out), quiet=True)
+    (out / ".tmp-abc123.vtu").write_text("a write killed by SIGKILL")
+    # continue from step 200 to 250: the earlier run's frame 300 is past the checkpoint
+    run_case(_case(250, every=100), str(out), restart=str(out / "checkpoint.npz"), quiet=True)
+    assert not list(out.glob(".tmp-*"))
+    assert sorted(p.name for p in out.glob("*.vtu")) == [
+        f"particles_{k:08d}.vtu" for k in (0, 100, 200, 250)
+    ]
+
+
+def test_a_probe_far_from_every_particle_is_refused(tmp_path):
+    d = copy.deepcopy(BASE)
+    d["output"]["probes"] = [{"name": "lost", "point": [5.0, 0.0]}]  # 5 m from the beam
+    with pytest.raises(InputError) as exc:
+        run_case(Case.from_dict(d), str(tmp_path), quiet=True)
+    assert exc.value.field == "case.output.probes[0].point" and "m away" in str(exc.value)

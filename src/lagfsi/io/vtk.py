@@ -8,6 +8,7 @@ Written with meshio (binary XML VTU), atomically. Physics-agnostic: a frame is p
 
 from __future__ import annotations
 
+import glob
 import os
 from xml.sax.saxutils import quoteattr
 
@@ -70,6 +71,11 @@ class VtkSeries:
             ]
         except ET.ParseError:
             self.entries = []
+        # frames of this series not in the kept index are stale (past the checkpoint)
+        kept = {f for _, f in self.entries}
+        for path in glob.glob(os.path.join(self.folder, f"{self.name}_*.vtu")):
+            if os.path.basename(path) not in kept:
+                os.unlink(path)
 
     def _write_index(self) -> None:
         rows = "\n".join(

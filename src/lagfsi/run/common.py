@@ -21,6 +21,7 @@ All files are replaced atomically (:mod:`lagfsi.io`).
 from __future__ import annotations
 
 import csv
+import glob
 import json
 import logging
 import math
@@ -272,6 +273,31 @@ def _check_restart(case: Case, written: dict, path: str, log: logging.Logger) ->
         log.info(f"restart: {k} = {flat_old.get(k)} -> {flat_new.get(k)}")
 
 
+#: The files a run writes into its folder (and the temporary ones of an interrupted write).
+RUN_FILES = ("*.vtu", "*.pvd", "series.csv", "summary.json", "run.log", "checkpoint.npz",
+             ".tmp-*")  # fmt: skip
+
+
+def _prepare_folder(out_dir: str, restart: str | None, overwrite: bool) -> None:
+    """A fresh run refuses a folder that holds another run's files unless ``overwrite`` (then
+    removes them); a restart removes the temporary files a killed write left. Frames past the
+    checkpoint go when the restart rewrites the index (:meth:`PhysicsRun.keep_frames_until`)."""
+    found = sorted({p for pattern in RUN_FILES for p in glob.glob(os.path.join(out_dir, pattern))})
+    if restart:
+        for p in glob.glob(os.path.join(out_dir, ".tmp-*")):
+            os.unlink(p)
+        return
+    if found and not overwrite:
+        raise InputError(
+            "output folder",
+            out_dir,
+            f"a folder without another run's files (it holds {len(found)}, e.g. "
+            f"{os.path.basename(found[0])}): --overwrite replaces them, --restart continues that run",
+        )
+    for p in found:
+        os.unlink(p)
+
+
 def _check_folder(out_dir: str) -> None:
     try:
         os.makedirs(out_dir, exist_ok=True)
@@ -296,12 +322,18 @@ def _interrupted_by_a_signal(exc: BaseException) -> bool:
 
 
 def run_case(
-    case: Case, out_dir: str, restart: str | None = None, quiet: bool = False
+    case: Case,
+    out_dir: str,
+    restart: str | None = None,
+    quiet: bool = False,
+    overwrite: bool = False,
 ) -> dict[str, Any]:
     """Run ``case`` into ``out_dir`` (module docstring); returns the run summary. A run that
     fails raises SimulationError, an interrupted one KeyboardInterrupt, after writing the
-    checkpoint, the last frame and the summary."""
+    checkpoint, the last frame and the summary. A folder that holds another run's files is
+    refused unless ``overwrite`` (which removes them) or ``restart`` (which continues it)."""
     _check_folder(out_dir)
+    _prepare_folder(out_dir, restart, overwrite)
     log = _logger(out_dir, quiet)
     summary: dict[str, Any] = {"case": case.data, "physics": case.physics, "status": "running"}
     t_setup = time.perf_counter()

@@ -26,7 +26,9 @@ class CoupledRun(PhysicsRun):
         self.sim = case.build(log=log.info)
         out = case.spec.output
         X = self.sim.solid.model.X
-        self.probes = nearest_particles(X, out.probes, "case.output.probes")
+        self.probes = nearest_particles(
+            X, out.probes, "case.output.probes", self.sim.solid.model.dx
+        )
         self.columns = ["step", "time_s", "p_mean_Pa", "kinetic_energy_J", "momentum_x",
                         "momentum_y", "momentum_z", "max_solid_u_m"]  # fmt: skip
         self.columns += [f"{n}_u{'xyz'[a]}_m" for n, _ in self.probes for a in range(X.shape[1])]

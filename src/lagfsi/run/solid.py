@@ -29,13 +29,26 @@ def solid_frame(model: Model, state: State) -> tuple[np.ndarray, dict[str, np.nd
     }
 
 
-def nearest_particles(X: np.ndarray, probes: list, field: str) -> list[tuple[str, int]]:
-    """(name, index) of the particle nearest each probe's reference point."""
+#: How far [dx] a probe's point may be from the particle it follows.
+PROBE_REACH = 2.0
+
+
+def nearest_particles(X: np.ndarray, probes: list, field: str, dx: float) -> list[tuple[str, int]]:
+    """(name, index) of the particle nearest each probe's reference point; a point farther
+    than PROBE_REACH dx from every particle is refused (it would follow a far one)."""
     out = []
     for k, p in enumerate(probes):
         if len(p.point) != X.shape[1]:
             raise InputError(f"{field}[{k}].point", p.point, f"{X.shape[1]} coordinates in m")
-        out.append((p.name, int(np.argmin(np.sum((X - np.asarray(p.point)) ** 2, axis=1)))))
+        d2 = np.sum((X - np.asarray(p.point)) ** 2, axis=1)
+        i = int(np.argmin(d2))
+        if d2[i] > (PROBE_REACH * dx) ** 2:
+            raise InputError(
+                f"{field}[{k}].point", p.point, f"a point within {PROBE_REACH:g} dx "
+                f"({PROBE_REACH * dx:g} m) of a particle (the nearest, at {X[i].tolist()}, is "
+                f"{float(np.sqrt(d2[i])):.4g} m away)",
+            )  # fmt: skip
+        out.append((p.name, i))
     return out
 
 
@@ -51,7 +64,7 @@ class SolidRun(PhysicsRun):
         self.static = spec.simulation.mode == "static"
         self.initial_frame = not self.static
         self.reactions = list(spec.output.reactions)
-        self.probes = nearest_particles(m.X, spec.output.probes, "case.output.probes")
+        self.probes = nearest_particles(m.X, spec.output.probes, "case.output.probes", m.dx)
         axes = "xyz"[: m.dim]
         self.columns = ["step", "time_s"]
         self.columns += [f"reaction_{r}_{a}_N" for r in self.reactions for a in axes]

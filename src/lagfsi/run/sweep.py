@@ -143,7 +143,7 @@ def _run_one(
         )
     try:
         case = Case.from_dict(case_data, folder)
-        summary = run_case(case, run_dir, restart=restart, quiet=True)
+        summary = run_case(case, run_dir, restart=restart, quiet=True, overwrite=True)
         row["status"] = summary["status"]
         if restart:
             row["continued_from_step"] = summary["restarted_from"]["step"]
