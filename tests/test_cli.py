@@ -60,3 +60,22 @@ def test_builtin_cases_run_by_name_and_are_listed(tmp_path):
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["status"] == "converged"
     res = CliRunner().invoke(main, ["run", "no_such_case"])
     assert res.exit_code != 0 and "no_such_case" in res.output and "shear" in res.output
+
+
+def test_ctrl_c_on_validate_keeps_the_report_of_the_finished_cases(tmp_path, monkeypatch):
+    import lagfsi.validation as validation
+
+    real = validation.run_case
+
+    def second_is_interrupted(name, out_dir=None):
+        if name == "shear":
+            raise KeyboardInterrupt
+        return real(name, out_dir=out_dir)
+
+    monkeypatch.setattr(validation, "run_case", second_is_interrupted)
+    monkeypatch.setattr(validation, "QUICK", ("patch", "shear", "tension"))
+    res = CliRunner().invoke(main, ["validate", "--report", str(tmp_path)])
+    assert res.exit_code == 130, res.output
+    assert "interrupted: reporting the 1 case(s) finished" in res.output
+    report = (tmp_path / "report.md").read_text()
+    assert "## patch" in report and "## shear" not in report
