@@ -47,3 +47,38 @@ def read_vtu(path):
     return grid.GetNumberOfPoints(), {
         pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())
     }
+
+
+def to_toml(d: dict) -> str:
+    """A small TOML writer for the case dicts of the tests (tables, arrays of tables, one
+    level of named sub-tables such as [materials.NAME]); checked by reading it back."""
+    import json
+    import tomllib
+
+    def val(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, dict):
+            return "{ " + ", ".join(f"{k} = {val(x)}" for k, x in v.items()) + " }"
+        if isinstance(v, list):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        return repr(v)
+
+    out = []
+    for table, body in d.items():
+        if isinstance(body, list):
+            for item in body:
+                out.append(f"[[{table}]]")
+                out += [f"{k} = {val(v)}" for k, v in item.items()]
+        elif body and all(isinstance(v, dict) for v in body.values()):
+            for name, sub in body.items():
+                out.append(f"[{table}.{name}]")
+                out += [f"{k} = {val(v)}" for k, v in sub.items()]
+        else:
+            out.append(f"[{table}]")
+            out += [f"{k} = {val(v)}" for k, v in body.items()]
+    text = "\n".join(out) + "\n"
+    assert tomllib.loads(text) == d
+    return text

@@ -2,11 +2,9 @@
 library reads back, `lagfsi info` describes a fluid case, restarts continue bit for bit, Ctrl-C
 and SIGTERM stop between steps with a checkpoint, a wrong checkpoint is a clear error."""
 
-import copy
 import json
 import math
 import signal
-import tomllib
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -24,6 +22,7 @@ from lagfsi.solid import Simulation
 from lagfsi.validation.cases import CASES_DIR
 from tests.case.test_fluid import G, _dambreak_dict
 from tests.helpers import read_vtu as _read_vtu
+from tests.helpers import to_toml
 
 
 def _short_run(tmp_path, steps=40, every=20):
@@ -73,7 +72,7 @@ def test_cli_run_fluid_case_and_a_garbage_restart_is_a_clear_error(tmp_path):
     d["simulation"]["steps"] = 5
     d["output"] = {"vtk": False}
     path = tmp_path / "short.toml"
-    path.write_text(_toml(d))
+    path.write_text(to_toml(d))
     out = tmp_path / "out"
     res = CliRunner().invoke(main, ["run", str(path), "--out", str(out), "--quiet"])
     assert res.exit_code == 0, res.output
@@ -96,34 +95,6 @@ def test_info_on_a_fluid_case():
     assert "laminar" in res.output and "periodic along axes [0]" in res.output
     steps = math.ceil(1.0 / (0.125 * h * h / 1e-6))
     assert f"about {steps} steps" in res.output
-
-
-def _toml(d) -> str:
-    """A small TOML writer for the nested dicts/lists of numbers and strings used here."""
-
-    def val(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, dict):
-            return "{ " + ", ".join(f"{k} = {val(x)}" for k, x in v.items()) + " }"
-        if isinstance(v, list):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        return repr(v)
-
-    out = []
-    for table, body in d.items():
-        if isinstance(body, list):
-            for item in body:
-                out.append(f"[[{table}]]")
-                out += [f"{k} = {val(v)}" for k, v in item.items()]
-        else:
-            out.append(f"[{table}]")
-            out += [f"{k} = {val(v)}" for k, v in body.items()]
-    text = "\n".join(out) + "\n"
-    assert tomllib.loads(text) == copy.deepcopy(d)
-    return text
 
 
 # -- checkpoints and restarts -------------------------------------------------------------------

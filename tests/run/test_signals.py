@@ -11,45 +11,15 @@ import signal
 import subprocess
 import sys
 import time
-import tomllib
 
 import pytest
 
 from lagfsi.validation.cases import data as builtin_case_dict
+from tests.helpers import to_toml
 
 #: Seconds from the signal to the process's exit that the test accepts (a step of these cases
 #: takes milliseconds; the rest is writing the checkpoint, a frame and the summary).
 STOP_WITHIN_S = 3.0
-
-
-def _toml(d) -> str:
-    def val(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return json.dumps(v)
-        if isinstance(v, dict):
-            return "{ " + ", ".join(f"{k} = {val(x)}" for k, x in v.items()) + " }"
-        if isinstance(v, list):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        return repr(v)
-
-    out = []
-    for table, body in d.items():
-        if isinstance(body, list):
-            for item in body:
-                out.append(f"[[{table}]]")
-                out += [f"{k} = {val(v)}" for k, v in item.items()]
-        elif isinstance(body, dict) and all(isinstance(v, dict) for v in body.values()) and body:
-            for name, sub in body.items():
-                out.append(f"[{table}.{name}]")
-                out += [f"{k} = {val(v)}" for k, v in sub.items()]
-        else:
-            out.append(f"[{table}]")
-            out += [f"{k} = {val(v)}" for k, v in body.items()]
-    text = "\n".join(out) + "\n"
-    assert tomllib.loads(text) == d
-    return text
 
 
 def long_cases() -> dict[str, dict]:
@@ -77,7 +47,7 @@ CASES = long_cases()
 
 def _start(tmp_path, name: str):
     path = tmp_path / f"{name}.toml"
-    path.write_text(_toml(CASES[name]))
+    path.write_text(to_toml(CASES[name]))
     out = tmp_path / f"out_{name}"
     proc = subprocess.Popen(
         [sys.executable, "-m", "lagfsi.cli", "run", str(path), "--out", str(out), "--quiet"],
