@@ -136,3 +136,15 @@ def test_a_typo_is_named_first_with_the_closest_key_and_booleans_are_strict():
     with _pytest.raises(_Err) as exc:
         Case.from_dict(d)
     assert exc.value.field == "case.output.vtk" and "true or false" in str(exc.value)
+
+
+def test_a_solid_case_with_both_steps_and_end_time_is_refused():
+    import pytest as _pytest
+
+    from lagfsi.errors import InputError as _Err
+
+    d = copy.deepcopy(BASE)
+    d["simulation"].update(mode="dynamic", steps=10, end_time=1.0)  # it used to use steps
+    with _pytest.raises(_Err) as exc:
+        Case.from_dict(d)
+    assert exc.value.field == "case.simulation.end_time" and "not both" in str(exc.value)

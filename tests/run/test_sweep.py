@@ -176,3 +176,15 @@ def test_a_retried_run_continues_from_the_checkpoint_of_its_lost_attempt(tmp_pat
     assert row["continued_from_step"] == 100 and "checkpoint" in row["note"]
     ref = run_case(Case.from_dict(whole), str(tmp_path / "ref"), quiet=True)
     assert row["probe_tip_uy_m"] == ref["final"]["probe_tip_uy_m"]  # bit for bit
+
+
+def test_ctrl_c_on_a_sweep_says_where_the_finished_runs_are(tmp_path, monkeypatch):
+    import lagfsi.run as run_pkg
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run_pkg, "run_sweep", interrupted)
+    res = CliRunner().invoke(main, ["sweep", CASE, "--set", "materials.steel.nu=0.2",
+                                    "--out", str(tmp_path)])  # fmt: skip
+    assert res.exit_code == 130 and "results.csv" in res.output and "--resume" in res.output
