@@ -28,6 +28,15 @@ def _load(case_file: str):
     return Case.load(_case_path(case_file))
 
 
+def _exit_interrupted() -> None:
+    """Exit with status 130 after an interrupt that was handled."""
+    # CPython 3.11 remembers a KeyboardInterrupt raised inside exec'd code (numba compiles
+    # through exec) even once it was caught, and then `python -m lagfsi.cli` ends by SIGINT
+    # instead of with this status; an exec that finishes clears that flag.
+    exec("pass")
+    sys.exit(130)
+
+
 @click.group()
 @click.version_option(package_name="lagfsi")
 def main() -> None:
@@ -78,7 +87,7 @@ def run(
                        err=True)  # fmt: skip
         else:
             click.echo(f"interrupted: no checkpoint written (see {out_dir}/run.log)", err=True)
-        sys.exit(130)
+        _exit_interrupted()
     if summary.get("status") == "not converged":
         click.echo("the static solve did not converge (see summary.json)", err=True)
         sys.exit(1)
@@ -210,7 +219,7 @@ def validate(
         click.echo(f"targets missed in: {', '.join(failed)}", err=True)
         sys.exit(1)
     if len(results) < len(names):
-        sys.exit(130)
+        _exit_interrupted()
 
 
 @main.command()
@@ -281,7 +290,7 @@ def sweep(
             "with --resume",
             err=True,
         )
-        sys.exit(130)
+        _exit_interrupted()
     failed = [r for r in results if r.get("status") == "failed"]
     click.echo(f"{len(results)} runs, {len(failed)} failed: {out_dir}/results.csv")
 

@@ -3,6 +3,7 @@ progress and log, the run summary, `lagfsi info` and the validation report."""
 
 import copy
 import json
+import re
 import signal
 import tomllib
 import xml.etree.ElementTree as ET
@@ -115,7 +116,7 @@ def test_cli_run_quiet_logs_progress_to_file(tmp_path):
     assert res.exit_code == 0, res.output
     assert "static solve" not in res.output
     log = (tmp_path / "run.log").read_text()
-    assert "stable dt" in log and "static solve: converged" in log
+    assert "stable dt" in log and re.search(r"static solve \((Newton|relaxation)\): converged", log)
 
 
 def test_unwritable_output_folder_is_a_clear_error(tmp_path):

@@ -6,7 +6,9 @@ with a summary and without a traceback."""
 from __future__ import annotations
 
 import copy
+import ctypes
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -29,7 +31,7 @@ def long_cases() -> dict[str, dict]:
     solid["output"].update(every=100_000, checkpoint_every=0)
     static = copy.deepcopy(builtin_case_dict("cantilever"))  # bending: a slow relaxation
     static["simulation"] = {"dim": 2, "dx": 0.00125, "mode": "static", "tol": 1e-14,
-                            "max_iter": 100_000_000}  # fmt: skip
+                            "max_iter": 100_000_000, "solver": "relaxation"}  # fmt: skip
     static["bodies"][0]["shape"]["counts"] = [160, 16]
     static["output"] = {"reactions": ["clamp"]}
     fluid = copy.deepcopy(builtin_case_dict("dambreak"))
@@ -45,7 +47,7 @@ def long_cases() -> dict[str, dict]:
 CASES = long_cases()
 
 
-def _start(tmp_path, name: str):
+def _start(tmp_path, name: str, env: dict | None = None):
     path = tmp_path / f"{name}.toml"
     path.write_text(to_toml(CASES[name]))
     out = tmp_path / f"out_{name}"
@@ -54,6 +56,7 @@ def _start(tmp_path, name: str):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        env=None if env is None else {**os.environ, **env},
     )
     return proc, out
 
@@ -94,11 +97,50 @@ def test_a_signal_stops_every_run_type_with_its_outputs(tmp_path, name, signum):
     assert "interrupted at step" in (out / "run.log").read_text()
 
 
-def test_a_signal_while_the_run_is_set_up_stops_it_cleanly(tmp_path):
-    proc, out = _start(tmp_path, "fsi")
+@pytest.mark.parametrize("cold, delay", [(False, 0.0), (True, 0.0), (True, 1.0)])
+def test_a_signal_while_the_run_is_set_up_stops_it_cleanly(tmp_path, cold, delay):
+    """Cold: an empty numba cache, so the signal comes while the kernels compile (where a
+    raise can land in a callback from LLVM that swallows it)."""
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")} if cold else None
+    proc, out = _start(tmp_path, "fsi", env)
     _wait_for(out / "run.log", "setting up", proc)
+    time.sleep(delay)
     took = _stop(proc, signal.SIGTERM)
     stderr = proc.stderr.read()
     assert proc.returncode == 130 and "Traceback" not in stderr, stderr
     assert took < STOP_WITHIN_S
     assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    assert "interrupted while setting up" in (out / "run.log").read_text()
+
+
+def test_an_interrupt_swallowed_by_a_callback_is_raised_again():
+    """A signal whose raise lands inside a callback from C (as LLVM's, while numba compiles)
+    is swallowed there; the set-up must still stop, soon after."""
+    from lagfsi.run.common import Interrupts
+
+    def inside() -> None:
+        os.kill(os.getpid(), signal.SIGTERM)
+        for _ in range(10_000):  # the handler runs in here, and its raise goes nowhere
+            pass
+
+    callback = ctypes.CFUNCTYPE(None)(inside)
+    before = signal.getsignal(signal.SIGTERM), sys.unraisablehook
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt), Interrupts() as stop:
+        callback()
+        assert stop.pending
+        time.sleep(2.0)
+        pytest.fail("the swallowed interrupt was not raised again")
+    assert time.perf_counter() - t0 < 1.0
+    assert (signal.getsignal(signal.SIGTERM), sys.unraisablehook) == before  # restored
+
+
+def test_python_m_exits_130_after_an_interrupt_raised_inside_exec(tmp_path):
+    """CPython 3.11 ends `python -m` by SIGINT once a KeyboardInterrupt was raised in exec'd
+    code, even a caught one; the command line's interrupted exit must still be 130."""
+    (tmp_path / "caught.py").write_text(
+        "try:\n    exec('raise KeyboardInterrupt')\nexcept KeyboardInterrupt:\n    pass\n"
+        "from lagfsi.cli import _exit_interrupted\n_exit_interrupted()\n"
+    )
+    proc = subprocess.run([sys.executable, "-m", "caught"], cwd=tmp_path, capture_output=True)
+    assert proc.returncode == 130, proc.stderr

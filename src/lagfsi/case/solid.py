@@ -81,6 +81,15 @@ class SolidSimulationSpec(Options):
         1e-8, "static: residual force / load to stop at", range=Range(0, 1, True, True)
     )
     max_iter: int = option(200_000, "static: most relaxation iterations", range=Range(1, None))
+    solver: Literal["auto", "newton", "relaxation"] = option(
+        "auto",
+        "static: 'newton' (a sparse tangent; fast), 'relaxation' (dynamic relaxation) or 'auto' "
+        "(Newton unless a rigid body has friction or the tangent is too large)",
+    )
+    load_steps: int = option(
+        1, "static, Newton: the loads in this many increments (large rotations)",
+        range=Range(1, None),
+    )  # fmt: skip
 
     def check(self) -> None:
         # a run needs one of them (checked when it starts); a model can be built without

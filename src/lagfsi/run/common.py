@@ -27,6 +27,7 @@ import logging
 import math
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -187,35 +188,67 @@ class Interrupts:
     first one is noted and :meth:`check` (called after every step) raises KeyboardInterrupt,
     so the run stops between two steps with a whole state to checkpoint; a second one raises
     at once (mid-step: no checkpoint is written then, the last one is kept). While the run is
-    set up (building, compiling) a signal raises at once. Handlers are restored on exit; they
-    are installed only in the main thread (a Dask worker's runs take no signals)."""
+    set up (building, compiling) a signal raises at once. A raise can land inside a callback
+    from compiled code (LLVM calls back into Python while numba compiles), which swallows it
+    and reports it to ``sys.unraisablehook``: then it is raised again :attr:`RETRY_S` seconds
+    later (SIGALRM), until :meth:`settle` says it was caught. Handlers are restored on exit;
+    they are installed only in the main thread (a Dask worker's runs take no signals)."""
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM)
+    #: Seconds from a swallowed interrupt to its next raise.
+    RETRY_S = 0.05
 
     def __init__(self) -> None:
         self.pending = False
         self.clean = False  # True when the interrupt was raised between steps
         #: False while a run is set up (a signal raises at once), True once it steps
         self.deferred = False
+        self.settled = False  # True once the setup's interrupt was caught: no more raises
+        self.previous: list = []
 
     def __enter__(self) -> Interrupts:
-        self.previous = []
         if threading.current_thread() is not threading.main_thread():
             return self  # e.g. a Dask worker thread: signals belong to the main thread
-        self.previous = [(sig, signal.getsignal(sig)) for sig in self.SIGNALS]
+        self.previous = [(sig, signal.getsignal(sig)) for sig in (*self.SIGNALS, signal.SIGALRM)]
         for sig in self.SIGNALS:
             signal.signal(sig, self._note)
+        signal.signal(signal.SIGALRM, self._retry)
+        self.unraisablehook = sys.unraisablehook
+        sys.unraisablehook = self._unraisable
         return self
 
     def __exit__(self, *exc) -> None:
+        if not self.previous:
+            return
+        self.settle()
         for sig, handler in self.previous:
             if handler is not None:
                 signal.signal(sig, handler)
+        sys.unraisablehook = self.unraisablehook
 
     def _note(self, signum, frame) -> None:
-        if self.pending or not self.deferred:
-            raise KeyboardInterrupt
+        first = not self.pending
         self.pending = True
+        if not (self.deferred and first):
+            raise KeyboardInterrupt
+
+    def _unraisable(self, info) -> None:
+        """A swallowed interrupt is raised again shortly; neither it nor what it broke in the
+        callback is printed."""
+        if not self.pending:
+            self.unraisablehook(info)
+        elif issubclass(info.exc_type, KeyboardInterrupt) and not self.settled:
+            signal.setitimer(signal.ITIMER_REAL, self.RETRY_S)
+
+    def _retry(self, signum, frame) -> None:
+        if self.pending and not self.settled:
+            raise KeyboardInterrupt
+
+    def settle(self) -> None:
+        """The interrupt was caught: raise it no more."""
+        self.settled = True
+        if self.previous:
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
 
     def check(self) -> None:
         if self.pending:
@@ -345,16 +378,20 @@ def run_case(
     # Ctrl-C / SIGTERM are ours for the whole run: while it is set up (building, compiling) a
     # signal stops it at once; once it steps, the first one stops it at the end of the step
     with Interrupts() as stop:
-        log.info(
-            f"setting up {case.name} ({case.physics}); the kernels compile on the first run "
-            "and load from a cache after that"
-        )
         try:
+            log.info(
+                f"setting up {case.name} ({case.physics}); the kernels compile on the first "
+                "run and load from a cache after that"
+            )
             size = check_fits(case)  # before anything is built
             log.info(f"{size.particles:,} particles, about {size.bytes / 2**30:.2g} GiB estimated")
             job = PhysicsRun.KINDS[case.physics](case, out_dir, log)
+            if stop.pending:  # every raise of it was swallowed (see Interrupts)
+                raise KeyboardInterrupt
         except BaseException as exc:
-            if not _interrupted_by_a_signal(exc):
+            stop.settle()
+            # an interrupt raised inside the compiler can surface as another error there
+            if not (stop.pending or _interrupted_by_a_signal(exc)):
                 raise
             log.info("interrupted while setting up: nothing run, no checkpoint written")
             summary.update(status="interrupted", step=0, time_s=0.0,

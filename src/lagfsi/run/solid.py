@@ -90,7 +90,10 @@ class SolidRun(PhysicsRun):
     def run(self, on_step: Callable[[Any], None], on_check: Callable[[Any], None]) -> str:
         s = self.case.spec.simulation
         if self.static:
-            self.info = self.sim.solve_static(tol=s.tol, max_iter=s.max_iter, callback=on_check)
+            self.info = self.sim.solve_static(
+                tol=s.tol, max_iter=s.max_iter, callback=on_check, solver=s.solver,
+                load_steps=s.load_steps,
+            )  # fmt: skip
             return "converged" if self.info.converged else "not converged"
         self.sim.run(steps=max(self.total_steps() - self.sim.step, 0), callback=on_step)
         return "finished"
@@ -121,5 +124,5 @@ class SolidRun(PhysicsRun):
                                "dt_s": self.sim.dt}  # fmt: skip
         if self.info is not None:
             out.update(iterations=self.info.iterations, residual=self.info.residual,
-                       converged=self.info.converged)  # fmt: skip
+                       converged=self.info.converged, solver=self.info.solver)  # fmt: skip
         return out

@@ -1,4 +1,5 @@
-"""Running a model: dynamic runs (velocity Verlet) and quasi-static solves (dynamic relaxation).
+"""Running a model: dynamic runs (velocity Verlet) and quasi-static solves (dynamic relaxation
+or Newton).
 
 The run loop watches for blow-ups: a non-finite value or a Courant violation stops the run
 with a :class:`~lagfsi.errors.SimulationError` naming the particle, the time and the likely
@@ -33,6 +34,8 @@ from .model import Model
 from .state import State
 
 Array = np.ndarray
+#: The static solvers (:meth:`Simulation.solve_static`).
+SOLVERS = ("auto", "newton", "relaxation")
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,7 @@ class StaticInfo:
     iterations: int
     residual: float  # ||free-component force|| / ||load|| at the end
     wall_time_s: float
+    solver: str = "relaxation"  # which solver ran: "relaxation" or "newton"
 
 
 class Simulation(Stepper):
@@ -203,8 +207,13 @@ class Simulation(Stepper):
         max_iter: int = 200_000,
         rigid_displacement: dict[str, Sequence[float]] | None = None,
         callback: Callable[[Simulation], None] | None = None,
+        solver: str = "relaxation",
+        load_steps: int = 1,
     ) -> StaticInfo:
-        """Dynamic relaxation to equilibrium under the final values of all conditions.
+        """Equilibrium under the final values of all conditions, by dynamic relaxation
+        (``solver="relaxation"``) or Newton's method (``"newton"``, :mod:`lagfsi.solid.implicit`,
+        with the loads in ``load_steps`` increments), or ``"auto"``: Newton unless a rigid body
+        has friction or the tangent would be too large (:func:`choose_solver`).
 
         Rigid bodies are held at their final prescribed displacement, or at
         ``rigid_displacement[name]`` [m] from their reference position if given (e.g. a disk
@@ -217,6 +226,16 @@ class Simulation(Stepper):
         """
         if not (0 < tol < 1):
             raise InputError("tol", tol, "a relative tolerance in (0, 1)")
+        if solver not in SOLVERS:
+            raise InputError("solver", solver, f"one of {', '.join(SOLVERS)}")
+        if not (
+            isinstance(load_steps, int) and not isinstance(load_steps, bool) and load_steps >= 1
+        ):
+            raise InputError("load_steps", load_steps, "an integer >= 1")
+        if solver == "auto":
+            solver = self.choose_solver()
+        if solver == "newton":
+            return self._solve_newton(tol, rigid_displacement, callback, load_steps)
         start = time.perf_counter()
         s, free = self.state, self.free
         relax = Relaxation(self.model, s, self.forces, self.dt, free, rigid_displacement)
@@ -237,10 +256,47 @@ class Simulation(Stepper):
         s.v[:] = 0.0
         info = StaticInfo(bool(res <= tol), it, res, time.perf_counter() - start)
         self.log(
-            f"static solve: {'converged' if info.converged else 'NOT converged'} in {it} iterations, "
+            f"static solve (relaxation): {'converged' if info.converged else 'NOT converged'} in "
+            f"{it} iterations, "
             f"residual {res:.3g} (tol {tol:g}), {info.wall_time_s:.2f} s"
         )
         return info
+
+    def choose_solver(self) -> str:
+        """The faster static solver for this model: Newton, unless a rigid body has friction
+        (an evaluation then changes the state) or the tangent would be too large to store."""
+        from .implicit import MAX_TANGENT_ENTRIES
+        from .tangent import Tangent
+
+        if any(r.contact.friction > 0 for r in self.model.rigid):
+            return "relaxation"
+        tangent = Tangent(self.model, self.state, self.forces, self.free)
+        return "newton" if tangent.entries() <= MAX_TANGENT_ENTRIES else "relaxation"
+
+    def _solve_newton(self, tol, rigid_displacement, callback, load_steps) -> StaticInfo:
+        from .implicit import newton_static
+
+        if any(r.contact.friction > 0 for r in self.model.rigid):
+            raise InputError("solver", "newton", '"relaxation" for a model with friction')
+        start = time.perf_counter()
+        try:
+            info = newton_static(
+                self.model, self.state, self.forces, self.free, self._residual, tol, load_steps,
+                rigid_displacement, (lambda: callback(self)) if callback else None,
+            )  # fmt: skip
+        except SimulationError as exc:
+            self.fail(str(exc))
+        self.state.v[:] = 0.0
+        res = self._residual()
+        out = StaticInfo(bool(res <= tol), info.iterations, res, time.perf_counter() - start,
+                         "newton")  # fmt: skip
+        self.keep_good()
+        self.log(
+            f"static solve (Newton): {'converged' if out.converged else 'NOT converged'} in "
+            f"{info.iterations} iterations ({info.tangents} tangents, {info.method} linear "
+            f"solves, {load_steps} load step(s)), residual {res:.3g} (tol {tol:g}), {out.wall_time_s:.2f} s"
+        )
+        return out
 
     def _residual(self) -> float:
         f = self.state.force

@@ -65,9 +65,10 @@ def bar_run(
         c["origin"] = [0.0, 0.5 * L, 0.0]
         c["components"] = [1] if ends == "roller" else [0, 1, 2]
     d.pop("output", None)
-    model = Case.from_dict(d).build()
+    case = Case.from_dict(d)
+    model = case.build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=d["simulation"]["tol"])
+    info = sim.solve_static(tol=case.spec.simulation.tol, solver=case.spec.simulation.solver)
     sig = stress(model, sim.state)
     mid = section_average(model, sig, 1, 0.5 * L)
     X, u = model.X, sim.state.u
@@ -88,6 +89,7 @@ def bar_run(
         "reaction": float(reaction(model, sim.state, "top")[1]),
         "area": area,
         "iterations": info.iterations,
+        "solver": info.solver,
         "converged": info.converged,
         "grip_layers": layers,
     }
@@ -109,6 +111,7 @@ def _bar_case(name: str, sign: float) -> CaseResult:
         "solid": vars(base["model"].options),
         "grip_layers": base["grip_layers"],
         "iterations": base["iterations"],
+        "static_solver": base["solver"],
         "paper": {"sigma_MPa": 1.4758, "nu_eff": 0.34125},
     }
     s_ref = E * eps
@@ -270,9 +273,10 @@ def shear_run(
         c["gradient"] = [[0.0, gamma, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
         c["origin"] = [0.0, 0.5 * dx, 0.0]
     d.pop("output", None)
-    model = Case.from_dict(d).build()
+    case = Case.from_dict(d)
+    model = case.build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=d["simulation"]["tol"])
+    info = sim.solve_static(tol=case.spec.simulation.tol, solver=case.spec.simulation.solver)
     sig = stress(model, sim.state)
     Lx = counts[0] * dx
     tau_mid = section_average(model, sig, 0, 0.5 * Lx)[0, 1]
@@ -286,6 +290,7 @@ def shear_run(
         "tau_max": tau_max,
         "tau_reaction": float(R / (counts[0] * counts[2] * dx * dx)),
         "iterations": info.iterations,
+        "solver": info.solver,
     }
 
 
@@ -304,6 +309,7 @@ def shear(out_dir: str | None = None) -> CaseResult:
         "G": G,
         "solid": vars(r["model"].options),
         "iterations": r["iterations"],
+        "static_solver": r["solver"],
         "paper": {"height_m": 0.093619, "gamma": 1.9593e-4, "tau_MPa": 15.8993},
     }
     ref = G * r["gamma"]

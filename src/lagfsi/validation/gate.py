@@ -231,7 +231,7 @@ def static_bending(dx: float = FULL_DX, q: float = 10.0, tol: float = 1e-6) -> d
     sb.add(Traction(wet, (q, 0.0)))
     model = sb.build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=tol)
+    info = sim.solve_static(tol=tol, solver="newton")
     row, _ = tip_particles(model)
     L = gate_rows(dx)[0] * dx
     t, mat = GATE_THICKNESS, RUBBER
@@ -333,8 +333,8 @@ def gate(
         res.add("static_bending_tip", b["tip"], b["reference"], None,
                 "the gate alone under 10 Pa on its wet face vs Timoshenko's cantilever (plane "
                 f"strain): the solid's bending stiffness at {round(GATE_THICKNESS / dx)} "
-                f"particles across ({'converged' if b['converged'] else 'NOT converged'}, "
-                f"{b['wall_s']:.0f} s)")  # fmt: skip
+                f"particles across (Newton: {'converged' if b['converged'] else 'NOT converged'}"
+                f", {b['wall_s']:.1f} s)")  # fmt: skip
     if out_dir is not None:
         res.figures.append(plot_gate(run, os.path.join(out_dir, "gate_tip.png")))
         write_series_csv(run, os.path.join(out_dir, "gate_tip.csv"))

@@ -392,6 +392,7 @@ def hertz(out_dir: str | None = None, quick: bool = False) -> CaseResult:
         "R_m": R_PAPER,
         "indentations_m": list(ds),
         "kappa_r": KAPPA,
+        "static_solver": "relaxation (Newton, measured 2.5x slower on this contact case)",
         "paper_setup": {"dx_m": PAPER_DX, "counts": list(PAPER_COUNTS), "h_m": pp.depth},
         "resolved_setup": {
             "boundary": "half-plane window: the bottom 2 rows and outer 2 columns carry the "
@@ -494,6 +495,7 @@ def hertz3d(out_dir: str | None = None, quick: bool = False) -> CaseResult:
     res.parameters = {k: study[k] for k in ("n", "dx", "depth", "half_width", "R")}
     res.parameters["iterations"] = [r["iterations"] for r in study["rows"]]
     res.parameters["kappa_r"] = KAPPA
+    res.parameters["static_solver"] = "relaxation (the tangent of 94k particles would not fit)"
     res.parameters["a_over_dx"] = [r["a_hertz"] / study["dx"] for r in study["rows"]]
     res.parameters["depth_over_a"] = [study["depth"] / r["a_hertz"] for r in study["rows"]]
     for row in study["rows"]:

@@ -361,7 +361,7 @@ def ring_run(
     a, b = n_inner * dx, (n_inner + n_wall) * dx
     add_inner_pressure(model, a, p)
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=tol)
+    info = sim.solve_static(tol=tol, solver="newton")
     X, u, m = model.X, sim.state.u, model.mass
     r, e_r, e_t = _polar(X)
     sig = stress(model, sim.state)[:, :2, :2]
@@ -467,6 +467,7 @@ def vessel_ring(
                 "mid_particles": int(run["mid"].size), "solid": vars(run["model"].options),
                 "material": {"E": material.E, "nu": material.nu, "rho": material.rho},
                 "iterations": info.iterations, "residual": info.residual,
+                "static_solver": info.solver,
                 "load": "arc-share radial forces on the inner particles (lame.pressure_forces)",
             }  # fmt: skip
             u_a = float(lame(a, a, b, pressure, material.E, material.nu, plane)["u"])

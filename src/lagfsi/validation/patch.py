@@ -55,6 +55,7 @@ def patch_run(
     strain: str = "linear",
     options: SolidOptions | None = None,
     tol: float = 1e-12,
+    solver: str = "newton",
 ) -> dict:
     """Solve one patch test; return the worst interior stress error relative to |sigma_exact|."""
     dim = 3 if plane == "3d" else 2
@@ -75,7 +76,7 @@ def patch_run(
     d["conditions"][0]["gradient"] = grad.tolist()
     model = Case.from_dict(d).build()
     sim = Simulation(model, log=None)
-    info = sim.solve_static(tol=tol)
+    info = sim.solve_static(tol=tol, solver=solver)
 
     def on_boundary(X):
         return ~np.all((X >= lo) & (X <= hi), axis=1)
@@ -92,6 +93,7 @@ def patch_run(
         "error": float(err.max()),
         "u_error": float(u_err),
         "iterations": info.iterations,
+        "solver": info.solver,
         "converged": info.converged,
         "n_interior": int(interior.sum()),
         "n": model.n,
@@ -109,6 +111,7 @@ def patch() -> CaseResult:
         "E": 200e9,
         "solid": vars(SolidOptions()),
         "strain_laws": ["linear", "svk"],
+        "static_solver": "newton",
     }
     for plane in MODES:
         for nu in NUS:
