@@ -120,6 +120,9 @@ class FixedCondition(Options):
 
     type: Literal["fixed"] = option(doc="clamped")
     region: str = option(doc="the region it acts on")
+    at: Literal["particles", "face"] = option(
+        "particles", "where it acts: at the particles' centres, or at the face of a face region"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -132,6 +135,9 @@ class RollerCondition(Options):
     value: float = option(0.0, "the displacement along axis", unit="m")
     ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
                               range=NON_NEGATIVE)  # fmt: skip
+    at: Literal["particles", "face"] = option(
+        "particles", "where it acts: at the particles' centres, or at the face of a face region"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -143,6 +149,9 @@ class DisplacementCondition(Options):
     value: list[Component] = option(doc="per component: a displacement or 'free'", unit="m")
     ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
                               range=NON_NEGATIVE)  # fmt: skip
+    at: Literal["particles", "face"] = option(
+        "particles", "where it acts: at the particles' centres, or at the face of a face region"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -158,6 +167,9 @@ class AffineCondition(Options):
     )
     ramp_time: float = option(0.0, "reached over this time (half cosine)", unit="s",
                               range=NON_NEGATIVE)  # fmt: skip
+    at: Literal["particles", "face"] = option(
+        "particles", "where it acts: at the particles' centres, or at the face of a face region"
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -335,18 +347,18 @@ def _condition(c: Any, field: str, regions: dict, dim: int):
         raise InputError(f"{field}.region", c.region, f"one of the regions {sorted(regions)}")
     region = regions[c.region]
     if isinstance(c, FixedCondition):
-        return fixed(region, dim)
+        return fixed(region, dim, at=c.at)
     if isinstance(c, RollerCondition):
         if c.axis >= dim:
             raise InputError(f"{field}.axis", c.axis, f"the prescribed axis, 0..{dim - 1}")
-        return roller(region, c.axis, dim, c.value, c.ramp_time)
+        return roller(region, c.axis, dim, c.value, c.ramp_time, at=c.at)
     if isinstance(c, (DisplacementCondition, VelocityCondition)):
         if len(c.value) != dim:
             raise InputError(f"{field}.value", c.value, f"a list of {dim} numbers (or 'free')")
         comps = tuple(None if v == "free" else float(v) for v in c.value)
         if isinstance(c, VelocityCondition):
             return Velocity(region, comps)
-        return Displacement(region, comps, ramp_time=c.ramp_time)
+        return Displacement(region, comps, ramp_time=c.ramp_time, at=c.at)
     if isinstance(c, AffineCondition):
         grad = np.asarray(c.gradient, float)
         if grad.shape != (dim, dim):
@@ -359,6 +371,7 @@ def _condition(c: Any, field: str, regions: dict, dim: int):
             lambda X, g=grad, o=origin: (X - o) @ g.T,
             components=c.components,
             ramp_time=c.ramp_time,
+            at=c.at,
         )
     if isinstance(c, TractionCondition):
         t = vector(f"{field}.traction", c.traction, dim, "numbers (Pa)")

@@ -214,12 +214,15 @@ class Region:
     """A named selection of particles by reference position.
 
     ``predicate(X) -> bool mask`` over the reference positions X, shape (N, dim).
-    ``body`` (optional) restricts the selection to one body's particles.
+    ``body`` (optional) restricts the selection to one body's particles. ``face``: (axis,
+    side) for the outer layers of a face (:func:`face_region`), whose face is the plane between
+    them and the rest of the body; None for any other region.
     """
 
     name: str
     predicate: Callable[[Array], Array]
     body: str | None = None
+    face: tuple[int, str] | None = None
 
     def select(self, X: Array, body_of: Array, body_names: Sequence[str]) -> Array:
         """Indices of the selected particles; raises InputError if it selects none."""
@@ -275,7 +278,7 @@ def face_region(
             return c <= c.min() + (depth - 0.5) * dx
         return c >= c.max() - (depth - 0.5) * dx
 
-    return Region(name, predicate, body)
+    return Region(name, predicate, body, face=(axis, side))
 
 
 def all_region(name: str = "all", body: str | None = None) -> Region:

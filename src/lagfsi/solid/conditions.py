@@ -2,9 +2,29 @@
 special cases), surface traction or pressure, and body force.
 
 A user writes the conditions against :class:`~lagfsi.core.geometry.Region` objects; the model
-resolves each to particle indices once (:func:`resolve`), and the integrator applies the
-resolved arrays each step. Units: displacement [m], velocity [m/s], traction and pressure [Pa],
-acceleration [m/s^2], time [s].
+resolves each to particle indices once (:func:`resolve_kinematic`), and the integrator applies
+the resolved arrays each step. Units: displacement [m], velocity [m/s], traction and pressure
+[Pa], acceleration [m/s^2], time [s].
+
+**Where a prescribed displacement acts** (``at``). ``"particles"``: at the centres of the
+region's particles, which move as prescribed. A clamp over two layers then holds the beam at
+the centre of its second layer in effect (measured: a cantilever's deflection fits
+Timoshenko's for a beam 0.7 dx longer than the free part, at every resolution).
+``"face"``, for a face region (:func:`~lagfsi.core.geometry.face_region`): at the face, the
+plane between the region's layers and the rest of the body. The region's particles become
+*ghosts* that continue the body's motion across the face by an odd mirror (the classic
+ghost-cell treatment of a Dirichlet boundary): the ghost g of the particle m mirrored across
+the face has, where the bonds read it,
+
+    u_g = 2 u_face - u_m   on each prescribed component,   u_g = u_m   on each free one,
+
+so u = u_face at the face, to second order, and a free component (a roller) has no normal
+gradient there (a symmetry plane). An affine field, the exact solution of a bar in tension,
+continues exactly. For a linear material the mirrored body is symmetric, so the free
+particles' forces are half the gradient of its energy: they stay conservative and Newton's
+tangent symmetric. The ghosts' own displacement, as written to the output, is u_face: a clamp
+does not move. The region must be at least twice a bond family's reach deep (two layers at
+the default horizon) and the body must hold a particle at every mirror point.
 """
 
 from __future__ import annotations
@@ -12,8 +32,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..core import Region
 from ..errors import InputError, check_finite
@@ -30,12 +52,15 @@ class Displacement:
     callable ``u(X) -> (n, dim)`` of the reference positions, with ``components`` saying which
     components it prescribes (default all). ``ramp_time`` [s]: reached smoothly over this time
     by ``(1 - cos(pi t / ramp_time))/2``; 0 applies it at once. Static solves use the final value.
+    ``at``: where it acts, ``"particles"`` or ``"face"`` (module docstring); at the face, a
+    callable value is evaluated at the face points.
     """
 
     region: Region
     value: Value
     components: Sequence[int] | None = None
     ramp_time: float = 0.0
+    at: Literal["particles", "face"] = "particles"
 
 
 @dataclass(frozen=True)
@@ -79,18 +104,23 @@ class BodyForce:
     body: str | None = None
 
 
-def fixed(region: Region, dim: int) -> Displacement:
-    """All displacement components held at zero."""
-    return Displacement(region, (0.0,) * dim)
+def fixed(region: Region, dim: int, at: str = "particles") -> Displacement:
+    """All displacement components held at zero (``at``: see :class:`Displacement`)."""
+    return Displacement(region, (0.0,) * dim, at=at)
 
 
 def roller(
-    region: Region, axis: int, dim: int, value: float = 0.0, ramp_time: float = 0.0
+    region: Region,
+    axis: int,
+    dim: int,
+    value: float = 0.0,
+    ramp_time: float = 0.0,
+    at: str = "particles",
 ) -> Displacement:
     """Displacement ``value`` [m] along ``axis`` prescribed; the other components free."""
     comps: list[float | None] = [None] * dim
     comps[axis] = value
-    return Displacement(region, tuple(comps), ramp_time=ramp_time)
+    return Displacement(region, tuple(comps), ramp_time=ramp_time, at=at)
 
 
 def ramp(t: float, ramp_time: float) -> float:
@@ -110,7 +140,8 @@ def ramp_rate(t: float, ramp_time: float) -> float:
 @dataclass
 class Constraint:
     """A resolved kinematic condition: ``idx`` (n,), ``mask`` (n, dim) bool of prescribed
-    components, ``target`` (n, dim) final displacement [m] or velocity [m/s]."""
+    components, ``target`` (n, dim) final displacement [m] or velocity [m/s]. ``mirror`` (n,):
+    for a condition at the face, the particle each ghost mirrors (None: at the particles)."""
 
     name: str
     kind: str  # "displacement" | "velocity"
@@ -118,6 +149,65 @@ class Constraint:
     mask: Array
     target: Array
     ramp_time: float = 0.0
+    mirror: Array | None = None
+
+
+@dataclass
+class Ghosts:
+    """The ghosts of every condition at a face: ``idx`` (G,), the particle each mirrors
+    ``mirror`` (G,), and ``odd`` (G, dim) bool, the prescribed components (odd mirror)."""
+
+    idx: Array
+    mirror: Array
+    odd: Array
+
+    @staticmethod
+    def of(constraints: Sequence[Constraint]) -> Ghosts | None:
+        face = [c for c in constraints if c.mirror is not None]
+        if not face:
+            return None
+        return Ghosts(
+            np.concatenate([c.idx for c in face]),
+            np.concatenate([c.mirror for c in face]),
+            np.concatenate([c.mask for c in face]),
+        )
+
+    def continued(self, a: Array) -> Array:
+        """A copy of the (N, dim) field ``a`` (a displacement or a velocity) with each ghost's
+        row continued across its face: 2 a_face - a_m on the prescribed components (``a``'s
+        own ghost rows hold a_face), a_m on the free ones."""
+        out = a.copy()
+        out[self.idx] = np.where(self.odd, 2.0 * a[self.idx] - a[self.mirror], a[self.mirror])
+        return out
+
+
+def face_mirror(
+    field: str, region: Region, X: Array, idx: Array, dx: float, body_of: Array
+) -> tuple[Array, Array]:
+    """For a condition at the face of ``region`` (its particles ``idx``): the particle of the
+    same body at each one's mirror point across the face (n,), and each one's foot on the face
+    (n, dim) [m]. Raises InputError when the region is no face region or a mirror is missing."""
+    if region.face is None:
+        raise InputError(f"{field}.at", "face", 'a face region (type = "face"), or "particles"')
+    axis, side = region.face
+    c = X[idx, axis]
+    plane = c.max() + 0.5 * dx if side == "min" else c.min() - 0.5 * dx
+    points = X[idx].copy()
+    points[:, axis] = 2.0 * plane - c
+    foot = X[idx].copy()
+    foot[:, axis] = plane
+    others = np.setdiff1d(np.flatnonzero(body_of == body_of[idx[0]]), idx)
+    dist, k = cKDTree(X[others]).query(points) if others.size else (np.full(idx.size, np.inf), None)
+    miss = np.flatnonzero(dist > 1e-6 * dx)
+    if miss.size:
+        raise InputError(
+            f"{field}.at",
+            "face",
+            f"a body with a particle at every mirror point across the face (none at "
+            f"{points[miss[0]].tolist()} m, the mirror of particle {int(idx[miss[0]])}); "
+            'or at = "particles"',
+        )
+    return others[k], foot
 
 
 @dataclass
@@ -141,10 +231,24 @@ def _components(field: str, value: Sequence[float | None], dim: int) -> tuple[Ar
     return mask, vals
 
 
-def resolve_kinematic(bc: Displacement | Velocity, X: Array, idx: Array) -> Constraint:
-    """Turn a Displacement/Velocity into a Constraint over particles ``idx``."""
+def resolve_kinematic(
+    bc: Displacement | Velocity, X: Array, idx: Array, dx: float, body_of: Array
+) -> Constraint:
+    """Turn a Displacement/Velocity into a Constraint over particles ``idx`` (a condition at
+    the face: its ghosts, their mirrors and their targets at the face)."""
     dim = X.shape[1]
     name = bc.region.name
+    if isinstance(bc, Displacement) and bc.at != "particles":
+        if bc.at != "face":
+            raise InputError(f"displacement[{name}].at", bc.at, '"particles" or "face"')
+        mirror, foot = face_mirror(f"displacement[{name}]", bc.region, X, idx, dx, body_of)
+        value = bc.value
+        if callable(value):  # evaluated on the face
+            value = lambda _X, f=bc.value, foot=foot: f(foot)  # noqa: E731
+        at_face = Displacement(bc.region, value, bc.components, bc.ramp_time)
+        con = resolve_kinematic(at_face, X, idx, dx, body_of)
+        con.mirror = mirror
+        return con
     if isinstance(bc, Velocity):
         mask, vals = _components(f"velocity[{name}].value", bc.value, dim)
         return Constraint(

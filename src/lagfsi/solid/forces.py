@@ -1,6 +1,8 @@
 """Every force on the solid's particles, evaluated in one fixed order (:class:`ForceEvaluator`).
 
-1. bonded (linked) particles: the solid's internal forces (correspondence or pair bonds);
+1. bonded (linked) particles: the solid's internal forces (correspondence or pair bonds), the
+   ghosts of a condition at a face continuing the body across it
+   (:mod:`lagfsi.solid.conditions`);
 2. unlinked particles: repulsion on overlap only (:mod:`lagfsi.solid.contact`);
 3. rigid bodies: penalty contact and the reaction on each body
    (:mod:`lagfsi.solid.rigid_contact`);
@@ -65,11 +67,13 @@ class ForceEvaluator:
     def bonded_forces(self, state: State) -> None:
         """The solid's internal forces between linked particles, into ``state.f_int``."""
         m = self.model
+        ghosts = m.ghosts  # the ghosts of a condition at a face continue the body across it
+        u = state.u if ghosts is None else ghosts.continued(state.u)
         if m.options.model == "correspondence":
             # the hourglass moment M is gathered into A's slot; the stress pass reads it there
             # and overwrites it with A (no P array: a state array less per particle)
             displacement_gradient(
-                m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                m.X, u, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
                 m.weight_class, m.Kinv, m.E, state.H, state.A,
             )  # fmt: skip
             stress_times_kinv(
@@ -77,15 +81,16 @@ class ForceEvaluator:
                 m.options.hourglass, state.A,
             )  # fmt: skip
             if self.eta > 0.0:
+                v = state.v if ghosts is None else ghosts.continued(state.v)
                 # the velocity gradient by the same corrected sum (its hourglass part unused)
                 displacement_gradient(
-                    m.X, state.v, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                    m.X, v, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
                     m.weight_class, m.Kinv, m.E, self.Hdot, self.Mdot,
                 )  # fmt: skip
                 add_viscous_stress(state.H, self.Hdot, m.Kinv, m.lam, m.G, self.eta, state.A)
             correspondence_forces(
                 m.X,
-                state.u,
+                u,
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,
@@ -100,7 +105,7 @@ class ForceEvaluator:
         else:
             pair_bond_forces(
                 m.X,
-                state.u,
+                u,
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,

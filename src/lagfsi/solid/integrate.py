@@ -100,7 +100,7 @@ def constrained_mask(model: Model) -> Array:
     """(N, dim) bool: components prescribed by some kinematic condition."""
     mask = np.zeros((model.n, model.dim), bool)
     for c in model.constraints:
-        mask[c.idx] |= c.mask
+        mask[c.idx] |= c.mask if c.mirror is None else True  # a ghost follows its mirror
     return mask
 
 

@@ -140,6 +140,8 @@ class Model:
     nu_pinned: float | None  # the Poisson ratio the pair-bond lattice is pinned to
     normals: Array  # (N, dim) outward unit normal estimate (0 in the interior)
     constraints: list[bcs.Constraint] = field(default_factory=list)
+    #: the ghost particles of the conditions at a face (solid.conditions); None if none
+    ghosts: bcs.Ghosts | None = None
     loads: list[bcs.Load] = field(default_factory=list)
     # (N, dim) [m/s^2] body-force acceleration; (0, dim) when no BodyForce is given
     body_accel: Array = field(default_factory=lambda: np.zeros((0, 0)))
@@ -439,8 +441,10 @@ class ModelBuilder:
             idx = c.region.select(model.X, model.body_of, names)
             model.regions[c.region.name] = idx
             if isinstance(c, (bcs.Displacement, bcs.Velocity)):
-                con = bcs.resolve_kinematic(c, model.X, idx)
-                clash = taken[idx] & con.mask
+                con = bcs.resolve_kinematic(c, model.X, idx, self.dx, model.body_of)
+                # a ghost's free components follow its mirror: the condition takes them all
+                mask = con.mask if con.mirror is None else np.ones_like(con.mask)
+                clash = taken[idx] & mask
                 if clash.any():
                     i = int(idx[np.flatnonzero(clash.any(axis=1))[0]])
                     raise InputError(
@@ -448,10 +452,20 @@ class ModelBuilder:
                         f"particle {i}",
                         "at most one condition per displacement component",
                     )
-                taken[idx] |= con.mask
+                taken[idx] |= mask
                 model.constraints.append(con)
             else:
                 model.loads.append(bcs.resolve_load(c, idx, particle_area, model.normals))
+        model.ghosts = bcs.Ghosts.of(model.constraints)
+        if model.ghosts is not None:
+            bad = np.flatnonzero(taken[model.ghosts.mirror].any(axis=1))
+            if bad.size:
+                g, m = int(model.ghosts.idx[bad[0]]), int(model.ghosts.mirror[bad[0]])
+                raise InputError(
+                    "condition at = \"face\"",
+                    f"particle {g} mirrors particle {m}, which a condition holds",
+                    "a body deep enough that every mirror particle is free",
+                )
 
 
 def _check_rigid_overlap(model: Model) -> None:

@@ -7,7 +7,9 @@ a group of columns at a time (Curtis, Powell & Reid 1974, IMA J. Appl. Math. 13:
 force on a particle depends on the displacements within two bond hops of it (its family's
 deformation gradients) and on its contact candidates, so particles more than four hops apart
 never act on the same row, and one perturbation of all the particles of a *colour* of that
-four-hop graph gives all their columns at once. A 2-D lattice family with a one-layer reach
+four-hop graph gives all their columns at once. A ghost of a condition at a face moves with
+the particle it mirrors (:mod:`lagfsi.solid.conditions`), so a row that reads the ghost
+depends on that particle too. A 2-D lattice family with a one-layer reach
 needs 81 colours (x 2 components: 162 force evaluations per tangent), a 3-D one 125 (x 3).
 """
 
@@ -119,6 +121,12 @@ class Tangent:
             )
             extra = extra + extra.T
         d = _hops(m.bond_offsets, m.bond_indices, m.n, extra)
+        if m.ghosts is not None:  # a row that reads a ghost reads the particle it mirrors
+            g = m.ghosts
+            link = sp.csr_matrix((np.ones(g.idx.size), (g.idx, g.mirror)), shape=(m.n, m.n))
+            through = (d.astype(np.float64) @ link).astype(bool)
+            d = (d + through + through.T).astype(bool).tocsr()
+            d.sort_indices()
         colour, ncol = _colour(d.indptr.astype(np.int64), d.indices.astype(np.int64), m.n)
         return d, colour, ncol
 
