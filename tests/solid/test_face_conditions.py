@@ -27,22 +27,31 @@ def stretched_bar(at: str, n: int = 6, delta: float = 1e-6) -> lf.Model:
     return b.build(lf.SolidOptions(strain="linear"))  # Hooke's law exactly
 
 
-@pytest.mark.parametrize("at, length", [("face", 14), ("particles", 16)])
-def test_a_bar_is_stretched_over_the_length_between_where_its_grips_act(at, length):
-    """Uniaxial stress sigma = E delta / L, L in dx: at the faces 14 (18 rows less two grips of
-    two layers), at the particles 16 (between the centres of the grips' outer layers)."""
+def test_a_bar_is_stretched_over_the_length_between_its_grips_faces():
+    """Uniaxial stress sigma = E delta / L with L = 14 dx, between the faces (18 rows less two
+    grips of two layers). Held at the particles' centres instead, the bar is softer (the grips
+    act about a layer further out) and not uniform."""
     delta = 1e-6
-    model = stretched_bar(at, delta=delta)
-    sim = lf.Simulation(model, log=None)
-    assert sim.solve_static(tol=1e-12, solver="newton").converged
-    sigma = lf.stress(model, sim.state)
-    inner = (sim.free[:, 1] > 0) & (np.abs(model.X[:, 1] - model.X[:, 1].mean()) < 0.03)
-    expected = E * delta / (length * model.dx)
-    assert np.abs(sigma[inner, 1, 1] / expected - 1).max() < 1e-8
-    assert np.abs(sigma[inner, 0, 0]).max() < 1e-8 * expected  # the sides are free
-    if at == "face":  # the ghosts show the grips' own displacement
-        grip = model.regions["grip"]
-        assert np.all(sim.state.u[grip, 1] == delta)
+    expected = E * delta / (14 * 0.01)
+    for at in ("face", "particles"):
+        model = stretched_bar(at, delta=delta)
+        sim = lf.Simulation(model, log=None)
+        assert sim.solve_static(tol=1e-12, solver="newton").converged
+        sigma = lf.stress(model, sim.state)
+        inner = (sim.free[:, 1] > 0) & (np.abs(model.X[:, 1] - model.X[:, 1].mean()) < 0.03)
+        if at == "face":
+            assert np.abs(sigma[inner, 1, 1] / expected - 1).max() < 1e-8
+            assert np.abs(sigma[inner, 0, 0]).max() < 1e-8 * expected  # the sides are free
+            grip = model.regions["grip"]
+            assert np.all(sim.state.u[grip, 1] == delta)  # ghosts show the grip's own u
+            # the supports carry the load: the base's reaction balances the grip's
+            r = lf.reaction(model, sim.state, "base")[1] + lf.reaction(model, sim.state, "grip")[1]
+            assert abs(r) < 1e-8 * abs(lf.reaction(model, sim.state, "grip")[1])
+            assert lf.reaction(model, sim.state, "grip")[1] == pytest.approx(
+                expected * 6 * 0.01, rel=1e-8
+            )  # sigma times the bar's width (unit thickness)
+        else:
+            assert sigma[inner, 1, 1].mean() < 0.95 * expected
 
 
 def cantilever(n: int, at: str) -> lf.Model:
@@ -83,14 +92,32 @@ def clamp_shift(n: int, at: str) -> float:
 @pytest.mark.parametrize("n", [4, 8])
 def test_a_cantilever_clamped_at_the_face_has_its_length_from_the_face(n):
     """Held particles act as a clamp about 0.7 dx behind the face (the beam too long); a clamp
-    at the face acts within a quarter dx of it."""
-    assert abs(clamp_shift(n, "face")) < 0.25
+    at the face acts within a tenth of dx of it."""
+    assert abs(clamp_shift(n, "face")) < 0.1
     assert clamp_shift(n, "particles") > 0.6
+
+
+def test_a_face_clamp_needs_only_a_familys_reach_of_layers():
+    """The ghosts store no energy and their own gradients are never read: one layer (the
+    family's reach at the default horizon) clamps as two do."""
+    dx = H / 4
+    out = []
+    for layers in (1, 2):
+        b = lf.ModelBuilder(2, dx, plane="stress")
+        b.add_box("beam", (40 + layers, 4), STEELISH, origin=(-layers * dx, 0.0))
+        b.add(lf.fixed(lf.face_region("clamp", 0, "min", layers, dx), 2, at="face"))
+        b.add(lf.Traction(lf.face_region("tip", 0, "max", 1, dx), (0.0, -P / H), total_area=H))
+        model = b.build()
+        sim = lf.Simulation(model, log=None)
+        assert sim.solve_static(tol=1e-12, solver="newton").converged
+        out.append(sim.state.u[model.X[:, 0] > 0])
+    assert np.abs(out[0] - out[1]).max() <= 1e-9 * np.abs(out[1]).max()
 
 
 def test_the_tangent_of_a_face_clamp_is_the_derivative_and_symmetric():
     """The ghosts follow their mirrors inside the force, so the coloured tangent must see the
-    mirrors as neighbours; for a linear material the mirrored body keeps K symmetric."""
+    mirrors as neighbours; the forces derive from an energy of the free particles (the ghosts
+    store none), so K is symmetric."""
     model = lf.ModelBuilder(2, 0.01)
     model.add_box("b", (8, 4), STEELISH)
     model.add(lf.fixed(lf.face_region("clamp", 0, "min", 2, 0.01), 2, at="face"))
@@ -140,6 +167,11 @@ def test_a_face_condition_needs_a_face_and_a_mirror_for_every_ghost():
     b.add(lf.Displacement(lf.face_region("clamp", 0, "min", 2, dx), (0.0, 0.0), at="edge"))
     with pytest.raises(lf.InputError, match='"particles" or "face"'):
         b.build()
+    b = lf.ModelBuilder(2, dx)
+    b.add_box("b", (6, 3), STEELISH)
+    b.add(lf.fixed(lf.face_region("clamp", 0, "min", 2, dx), 2, at="face"))
+    with pytest.raises(lf.InputError, match="correspondence"):
+        b.build(lf.SolidOptions(model="pair_bond"))
 
 
 def test_a_case_file_takes_the_face_option():
@@ -157,3 +189,57 @@ def test_a_case_file_takes_the_face_option():
             c["at"] = "middle"
     with pytest.raises(lf.InputError, match="at"):
         lf.Case.from_dict(data).build()
+
+
+def test_the_forces_with_face_conditions_are_minus_the_gradient_of_the_energy():
+    """The energy of the free particles, the ghosts following their mirrors: its central
+    difference along each free component against the force (svk, finite strain)."""
+    dx = 0.01
+    b = lf.ModelBuilder(2, dx)
+    b.add_box("b", (8, 4), STEELISH)
+    b.add(lf.fixed(lf.face_region("clamp", 0, "min", 2, dx), 2, at="face"))
+    b.add(lf.roller(lf.face_region("end", 0, "max", 2, dx), 0, 2, 1e-5, at="face"))
+    model = b.build()
+    sim = lf.Simulation(model, log=None)
+    s = sim.state
+    rng = np.random.default_rng(5)
+    s.u[:] = 2e-3 * dx * rng.standard_normal(s.u.shape) * sim.free
+    sim.forces(s)
+    f = s.force.copy()
+    h = 1e-7 * dx
+    for i, a in zip(*np.nonzero(sim.free > 0), strict=True):
+        s.u[i, a] += h
+        ep = lf.strain_energy(model, s)
+        s.u[i, a] -= 2 * h
+        em = lf.strain_energy(model, s)
+        s.u[i, a] += h
+        assert -(ep - em) / (2 * h) == pytest.approx(f[i, a], rel=1e-5, abs=1e-6 * np.abs(f).max())
+
+
+def test_an_undamped_cantilever_clamped_at_the_face_keeps_its_energy():
+    """The clamp at the face is conservative: total energy (the free particles' kinetic and
+    strain energy) within 0.5 % over 20 periods of the first bending mode."""
+    dx = 0.01
+    b = lf.ModelBuilder(2, dx)
+    b.add_box("beam", (18, 4), lf.STEEL, origin=(-2 * dx, 0.0))
+    b.add(lf.fixed(lf.face_region("clamp", 0, "min", 2, dx), 2, at="face"))
+    sim = lf.Simulation(b.build(), log=None)
+    m, s = sim.model, sim.state
+    L, Hb = 16 * dx, 4 * dx
+    s.v[:, 1] = 0.5 * (np.clip(m.X[:, 0], 0, None) / L) ** 2 * sim.free[:, 1]
+    sim.forces(s)
+
+    def energy() -> float:
+        free = sim.free[:, 0] > 0
+        return lf.strain_energy(m, s) + 0.5 * np.sum(m.mass[free, None] * s.v[free] ** 2)
+
+    e0 = energy()
+    e_ps = lf.STEEL.E / (1 - lf.STEEL.nu**2)
+    period = 2 * np.pi * L**2 / (1.875104**2 * np.sqrt(e_ps * Hb**2 / (12 * lf.STEEL.rho)))
+    chunk = int(period / sim.dt / 4)
+    drift = []
+    for _ in range(80):  # 20 periods, 4 samples each
+        sim.run(steps=chunk)
+        drift.append(abs(energy() / e0 - 1))
+    assert max(drift) < 0.005
+    assert np.abs(s.u[:, 1]).max() > 1e-6  # it did vibrate

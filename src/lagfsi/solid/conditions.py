@@ -7,24 +7,26 @@ the resolved arrays each step. Units: displacement [m], velocity [m/s], traction
 [Pa], acceleration [m/s^2], time [s].
 
 **Where a prescribed displacement acts** (``at``). ``"particles"``: at the centres of the
-region's particles, which move as prescribed. A clamp over two layers then holds the beam at
-the centre of its second layer in effect (measured: a cantilever's deflection fits
-Timoshenko's for a beam 0.7 dx longer than the free part, at every resolution).
-``"face"``, for a face region (:func:`~lagfsi.core.geometry.face_region`): at the face, the
-plane between the region's layers and the rest of the body. The region's particles become
-*ghosts* that continue the body's motion across the face by an odd mirror (the classic
-ghost-cell treatment of a Dirichlet boundary): the ghost g of the particle m mirrored across
-the face has, where the bonds read it,
+region's particles, which move as prescribed. A clamp over two layers then holds a beam as if
+it were 0.7 dx longer than its free part (measured against Timoshenko's cantilever, at every
+resolution). ``"face"``, for a face region (:func:`~lagfsi.core.geometry.face_region`): at
+the face, the plane between the region's layers and the rest of the body. The region's
+particles become *ghosts* that continue the body across the face (the ghost-cell treatment of
+a Dirichlet boundary): the ghost g of the particle m mirrored across the face has
 
     u_g = 2 u_face - u_m   on each prescribed component,   u_g = u_m   on each free one,
 
-so u = u_face at the face, to second order, and a free component (a roller) has no normal
-gradient there (a symmetry plane). An affine field, the exact solution of a bar in tension,
-continues exactly. For a linear material the mirrored body is symmetric, so the free
-particles' forces are half the gradient of its energy: they stay conservative and Newton's
-tangent symmetric. The ghosts' own displacement, as written to the output, is u_face: a clamp
-does not move. The region must be at least twice a bond family's reach deep (two layers at
-the default horizon) and the body must hold a particle at every mirror point.
+so u = u_face at the face to second order, and a free component (a roller) has no normal
+gradient there. An affine field, a bar's exact solution, continues exactly. The ghosts store
+no energy: the solid's energy is that of the other particles, whose deformation gradients
+read the ghosts, and the forces are its exact gradient with respect to the free particles
+(the ghosts' share folded onto their mirrors by the chain rule, :meth:`Ghosts.fold`). So the
+forces stay conservative, Newton's tangent symmetric, and a clamped beam vibrates without
+gaining energy. Measured on a cantilever: the clamp acts within 0.05 dx of its face from 4 to
+16 particles across (``tests/solid/test_face_conditions.py``). The region must be as deep as
+a bond family reaches (a layer at the default horizon), the body must hold a free particle at
+every mirror point, and the solid model must be correspondence. The ghosts' own displacement,
+as written to the output, is u_face: a clamp does not move.
 """
 
 from __future__ import annotations
@@ -171,6 +173,15 @@ class Ghosts:
             np.concatenate([c.mirror for c in face]),
             np.concatenate([c.mask for c in face]),
         )
+
+    def fold(self, f: Array) -> None:
+        """Fold the ghosts' forces f (N, dim) [N] onto their mirrors, in place: u_g = T u_m + c
+        with T = -1 on the prescribed components and +1 on the free ones, so the force on m
+        is f_m + T f_g (the chain rule). A ghost keeps (1 - T) f_g, 2 f_g on its prescribed
+        components, 0 on its free ones: the supports' reaction, as on held particles."""
+        fg = f[self.idx]
+        np.add.at(f, self.mirror, np.where(self.odd, -fg, fg))
+        f[self.idx] = np.where(self.odd, 2.0 * fg, 0.0)
 
     def continued(self, a: Array) -> Array:
         """A copy of the (N, dim) field ``a`` (a displacement or a velocity) with each ghost's

@@ -378,24 +378,32 @@ def add_viscous_stress(H, Hdot, Kinv, lam, G, eta, A):
                 A[i, a, k] += acc
 
 
-def correspondence_forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f) -> None:
+def correspondence_forces(
+    X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f, own=None
+) -> None:
     """Internal force f_i [N] (N, dim): -dW/dx_i of the elastic plus hourglass energy.
 
     Per bond: t = V_i V_j w (A_i + A_j) X_ij, and the direct hourglass term
     -(alpha/2) c_ij (e_i + e_j), e = H X_ij - u_ij of each end, c_ij = V_i V_j w E_ij/|X_ij|^2;
     together f_ij = [V_i V_j w (A_i + A_j) + hg (H_i + H_j)] X_ij - 2 hg u_ij with
     hg = -(alpha/2) c_ij: one matrix-vector product per bond instead of four.
+
+    ``own`` (N,), 1 or 0: whether a particle's own energy counts (0: a ghost of a condition at
+    a face, whose A must then be 0 too); its hourglass terms e_i are weighted by it.
     """
-    _forces_kernel(X.shape[1])(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f)
+    kernel = _forces_kernel(X.shape[1], own is not None)
+    kernel(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha,
+           np.ones(0) if own is None else own, f)  # fmt: skip
 
 
 @functools.cache
-def _forces_kernel(dim: int):
-    """:func:`correspondence_forces` compiled for ``dim``, row i's values loaded once per row."""
+def _forces_kernel(dim: int, weighted: bool):
+    """:func:`correspondence_forces` compiled for ``dim``, row i's values loaded once per row;
+    ``weighted``: with the own-energy weights (else they are 1, folded away at compile time)."""
     three = dim == 3
 
     @nb.njit(parallel=True, cache=True)
-    def forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, f):
+    def forces(X, u, volume, offsets, indices, wtab, wcls, H, A, E, alpha, own, f):
         for i in nb.prange(X.shape[0]):
             xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
             ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
@@ -409,6 +417,7 @@ def _forces_kernel(dim: int):
                 h20, h21, h22 = _row3(H, i, 2, three)
             vi = volume[i]
             ei = E[i]
+            wi = own[i] if weighted else 1.0
             f0 = f1 = f2 = 0.0
             for k in range(offsets[i], offsets[i + 1]):
                 j = indices[k]
@@ -417,21 +426,22 @@ def _forces_kernel(dim: int):
                 X2 = X[j, 2] - xi2 if three else 0.0
                 vvw = vi * volume[j] * wtab[wcls[k]]
                 hg = -0.25 * alpha * vvw * (ei + E[j]) / (X0 * X0 + X1 * X1 + X2 * X2)
-                c00 = vvw * (a00 + A[j, 0, 0]) + hg * (h00 + H[j, 0, 0])
-                c01 = vvw * (a01 + A[j, 0, 1]) + hg * (h01 + H[j, 0, 1])
-                c10 = vvw * (a10 + A[j, 1, 0]) + hg * (h10 + H[j, 1, 0])
-                c11 = vvw * (a11 + A[j, 1, 1]) + hg * (h11 + H[j, 1, 1])
-                f0 += c00 * X0 + c01 * X1 - 2.0 * hg * (u[j, 0] - ui0)
-                f1 += c10 * X0 + c11 * X1 - 2.0 * hg * (u[j, 1] - ui1)
+                wj = own[j] if weighted else 1.0
+                c00 = vvw * (a00 + A[j, 0, 0]) + hg * (wi * h00 + wj * H[j, 0, 0])
+                c01 = vvw * (a01 + A[j, 0, 1]) + hg * (wi * h01 + wj * H[j, 0, 1])
+                c10 = vvw * (a10 + A[j, 1, 0]) + hg * (wi * h10 + wj * H[j, 1, 0])
+                c11 = vvw * (a11 + A[j, 1, 1]) + hg * (wi * h11 + wj * H[j, 1, 1])
+                f0 += c00 * X0 + c01 * X1 - (wi + wj) * hg * (u[j, 0] - ui0)
+                f1 += c10 * X0 + c11 * X1 - (wi + wj) * hg * (u[j, 1] - ui1)
                 if three:
-                    c02 = vvw * (a02 + A[j, 0, 2]) + hg * (h02 + H[j, 0, 2])
-                    c12 = vvw * (a12 + A[j, 1, 2]) + hg * (h12 + H[j, 1, 2])
-                    c20 = vvw * (a20 + A[j, 2, 0]) + hg * (h20 + H[j, 2, 0])
-                    c21 = vvw * (a21 + A[j, 2, 1]) + hg * (h21 + H[j, 2, 1])
-                    c22 = vvw * (a22 + A[j, 2, 2]) + hg * (h22 + H[j, 2, 2])
+                    c02 = vvw * (a02 + A[j, 0, 2]) + hg * (wi * h02 + wj * H[j, 0, 2])
+                    c12 = vvw * (a12 + A[j, 1, 2]) + hg * (wi * h12 + wj * H[j, 1, 2])
+                    c20 = vvw * (a20 + A[j, 2, 0]) + hg * (wi * h20 + wj * H[j, 2, 0])
+                    c21 = vvw * (a21 + A[j, 2, 1]) + hg * (wi * h21 + wj * H[j, 2, 1])
+                    c22 = vvw * (a22 + A[j, 2, 2]) + hg * (wi * h22 + wj * H[j, 2, 2])
                     f0 += c02 * X2
                     f1 += c12 * X2
-                    f2 += c20 * X0 + c21 * X1 + c22 * X2 - 2.0 * hg * (u[j, 2] - ui2)
+                    f2 += c20 * X0 + c21 * X1 + c22 * X2 - (wi + wj) * hg * (u[j, 2] - ui2)
             f[i, 0] = f0
             f[i, 1] = f1
             if three:

@@ -63,6 +63,11 @@ class ForceEvaluator:
         shape = (model.n, model.dim, model.dim) if beta > 0 else (0, model.dim, model.dim)
         self.Hdot = np.zeros(shape)
         self.Mdot = np.zeros(shape)
+        # whose own energy counts: all particles but the ghosts of a condition at a face
+        self.own = None
+        if model.ghosts is not None:
+            self.own = np.ones(model.n)
+            self.own[model.ghosts.idx] = 0.0
 
     def bonded_forces(self, state: State) -> None:
         """The solid's internal forces between linked particles, into ``state.f_int``."""
@@ -88,6 +93,8 @@ class ForceEvaluator:
                     m.weight_class, m.Kinv, m.E, self.Hdot, self.Mdot,
                 )  # fmt: skip
                 add_viscous_stress(state.H, self.Hdot, m.Kinv, m.lam, m.G, self.eta, state.A)
+            if ghosts is not None:
+                state.A[ghosts.idx] = 0.0  # a ghost stores no energy (solid.conditions)
             correspondence_forces(
                 m.X,
                 u,
@@ -101,7 +108,10 @@ class ForceEvaluator:
                 m.E,
                 m.options.hourglass,
                 state.f_int,
+                self.own,
             )
+            if ghosts is not None:
+                ghosts.fold(state.f_int)
         else:
             pair_bond_forces(
                 m.X,

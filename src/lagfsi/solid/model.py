@@ -457,12 +457,17 @@ class ModelBuilder:
             else:
                 model.loads.append(bcs.resolve_load(c, idx, particle_area, model.normals))
         model.ghosts = bcs.Ghosts.of(model.constraints)
+        if model.ghosts is not None and model.options.model != "correspondence":
+            raise InputError(
+                'condition at = "face"', model.options.model,
+                'the correspondence solid model (pair bonds: at = "particles")',
+            )  # fmt: skip
         if model.ghosts is not None:
             bad = np.flatnonzero(taken[model.ghosts.mirror].any(axis=1))
             if bad.size:
                 g, m = int(model.ghosts.idx[bad[0]]), int(model.ghosts.mirror[bad[0]])
                 raise InputError(
-                    "condition at = \"face\"",
+                    'condition at = "face"',
                     f"particle {g} mirrors particle {m}, which a condition holds",
                     "a body deep enough that every mirror particle is free",
                 )

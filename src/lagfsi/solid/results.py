@@ -20,12 +20,13 @@ Array = np.ndarray
 
 
 def displacement_gradients(model: Model, state: State) -> Array:
-    """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh)."""
+    """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh; the ghosts of
+    a condition at a face continue the body, as the forces see it)."""
     H = np.zeros((model.n, model.dim, model.dim))
     moment = np.zeros_like(H)  # the hourglass moment, not needed here
     displacement_gradient(
         model.X,
-        state.u,
+        state.u if model.ghosts is None else model.ghosts.continued(state.u),
         model.volume,
         model.bond_offsets,
         model.bond_indices,
@@ -124,7 +125,8 @@ def strain_energy(model: Model, state: State) -> float:
     """Stored energy [J] of the correspondence model: sum_i V_i psi(F_i) plus the hourglass
     energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid.correspondence), whose negative
     gradient the internal forces are. psi = lambda/2 tr(E)^2 + G E:E with E the Green strain
-    (St Venant-Kirchhoff) or the small strain ("linear")."""
+    (St Venant-Kirchhoff) or the small strain ("linear"). The ghosts of a condition at a face
+    store none (lagfsi.solid.conditions)."""
     from ..core import CUBIC_SPLINE, kernel_w_many
 
     if model.options.model != "correspondence":
@@ -137,18 +139,24 @@ def strain_energy(model: Model, state: State) -> float:
         else 0.5 * (H + Ht + np.einsum("nki,nkj->nij", H, H))
     )
     tr = np.einsum("nii->n", E)
+    own = np.ones(model.n)
+    u = state.u
+    if model.ghosts is not None:
+        own[model.ghosts.idx] = 0.0
+        u = model.ghosts.continued(u)
     elastic = np.sum(
-        model.volume * (0.5 * model.lam * tr**2 + model.G * np.einsum("nij,nij->n", E, E))
+        own * model.volume * (0.5 * model.lam * tr**2 + model.G * np.einsum("nij,nij->n", E, E))
     )
     row = np.repeat(np.arange(model.n), np.diff(model.bond_offsets))
     col = model.bond_indices
     Xij = model.X[col] - model.X[row]
-    uij = state.u[col] - state.u[row]
+    uij = u[col] - u[row]
     R = np.linalg.norm(Xij, axis=1)
     w = kernel_w_many(CUBIC_SPLINE, R, model.h, model.dim)
     c = model.volume[row] * model.volume[col] * w * 0.5 * (model.E[row] + model.E[col]) / R**2
     e = np.einsum("nab,nb->na", H[row], Xij) - uij
-    return float(elastic + 0.25 * model.options.hourglass * np.sum(c * np.sum(e * e, axis=1)))
+    hourglass = np.sum(own[row] * c * np.sum(e * e, axis=1))
+    return float(elastic + 0.25 * model.options.hourglass * hourglass)
 
 
 def rigid_index(model: Model, name: str) -> int:
