@@ -87,7 +87,8 @@ def describe_solid_case(case: Case) -> str:
             f"(E = {mat.E:.4g} Pa, nu = {mat.nu:g}, rho = {mat.rho:g} kg/m^3)"
         )
     for c in model.constraints:
-        lines.append(f"  condition: {c.kind} on {c.name!r} ({c.idx.size} particles)")
+        where = "at the particles" if c.mirror is None else "at the face (ghosts)"
+        lines.append(f"  condition: {c.kind} on {c.name!r} ({c.idx.size} particles, {where})")
     for load in model.loads:
         lines.append(f"  load on {load.name!r}: total {load.force.sum(axis=0).tolist()} N")
     lines.append(f"time step: c_P = {c_p:.1f} m/s, dt = {dt:.4g} s (Courant {s.safety:g})")
