@@ -1,6 +1,8 @@
 """Every force on the solid's particles, evaluated in one fixed order (:class:`ForceEvaluator`).
 
-1. bonded (linked) particles: the solid's internal forces (correspondence or pair bonds);
+1. bonded (linked) particles: the solid's internal forces (correspondence or pair bonds), the
+   ghosts of a condition at a face continuing the body across it
+   (:mod:`lagfsi.solid.conditions`);
 2. unlinked particles: repulsion on overlap only (:mod:`lagfsi.solid.contact`);
 3. rigid bodies: penalty contact and the reaction on each body
    (:mod:`lagfsi.solid.rigid_contact`);
@@ -61,15 +63,22 @@ class ForceEvaluator:
         shape = (model.n, model.dim, model.dim) if beta > 0 else (0, model.dim, model.dim)
         self.Hdot = np.zeros(shape)
         self.Mdot = np.zeros(shape)
+        # whose own energy counts: all particles but the ghosts of a condition at a face
+        self.own = None
+        if model.ghosts is not None:
+            self.own = np.ones(model.n)
+            self.own[model.ghosts.idx] = 0.0
 
     def bonded_forces(self, state: State) -> None:
         """The solid's internal forces between linked particles, into ``state.f_int``."""
         m = self.model
+        ghosts = m.ghosts  # the ghosts of a condition at a face continue the body across it
+        u = state.u if ghosts is None else ghosts.continued(state.u)
         if m.options.model == "correspondence":
             # the hourglass moment M is gathered into A's slot; the stress pass reads it there
             # and overwrites it with A (no P array: a state array less per particle)
             displacement_gradient(
-                m.X, state.u, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                m.X, u, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
                 m.weight_class, m.Kinv, m.E, state.H, state.A,
             )  # fmt: skip
             stress_times_kinv(
@@ -77,15 +86,18 @@ class ForceEvaluator:
                 m.options.hourglass, state.A,
             )  # fmt: skip
             if self.eta > 0.0:
+                v = state.v if ghosts is None else ghosts.continued(state.v)
                 # the velocity gradient by the same corrected sum (its hourglass part unused)
                 displacement_gradient(
-                    m.X, state.v, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
+                    m.X, v, m.volume, m.bond_offsets, m.bond_indices, m.weight_table,
                     m.weight_class, m.Kinv, m.E, self.Hdot, self.Mdot,
                 )  # fmt: skip
                 add_viscous_stress(state.H, self.Hdot, m.Kinv, m.lam, m.G, self.eta, state.A)
+            if ghosts is not None:
+                state.A[ghosts.idx] = 0.0  # a ghost stores no energy (solid.conditions)
             correspondence_forces(
                 m.X,
-                state.u,
+                u,
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,
@@ -96,11 +108,14 @@ class ForceEvaluator:
                 m.E,
                 m.options.hourglass,
                 state.f_int,
+                self.own,
             )
+            if ghosts is not None:
+                ghosts.fold(state.f_int)
         else:
             pair_bond_forces(
                 m.X,
-                state.u,
+                u,
                 m.volume,
                 m.bond_offsets,
                 m.bond_indices,
