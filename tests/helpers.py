@@ -10,6 +10,33 @@ from lagfsi.solid.state import State
 STEELISH = ElasticSolid(E=200e9, nu=0.3, rho=7800.0, name="steelish")
 
 
+def energy_drift(sim, length: float, depth: float, periods: int = 20) -> float:
+    """The largest |E(t)/E(0) - 1| of a vibrating 2-D (plane strain) cantilever ``sim``, run
+    for ``periods`` periods of its first bending mode and sampled 4 times a period; E is the
+    free particles' kinetic energy plus the strain energy. The period is Euler-Bernoulli's,
+    omega = 1.875104^2 sqrt(E' H^2 / (12 rho)) / L^2 (docs/validation.md §6), for the free
+    ``length`` L and ``depth`` H [m]."""
+    from lagfsi.solid.results import strain_energy
+
+    m, s = sim.model, sim.state
+    free = sim.free[:, 0] > 0
+
+    def energy() -> float:
+        return strain_energy(m, s) + 0.5 * np.sum(m.mass[free, None] * s.v[free] ** 2)
+
+    mat = m.materials[0]
+    e_ps = mat.E / (1 - mat.nu**2)
+    period = 2 * np.pi * length**2 / (1.875104**2 * np.sqrt(e_ps * depth**2 / (12 * mat.rho)))
+    chunk = int(period / sim.dt / 4)
+    sim.forces(s)
+    e0 = energy()
+    drift = 0.0
+    for _ in range(4 * periods):
+        sim.run(steps=chunk)
+        drift = max(drift, abs(energy() / e0 - 1))
+    return drift
+
+
 def block(dim=3, n=5, dx=0.01, options=None, plane="strain", material=STEELISH):
     b = ModelBuilder(dim, dx, plane=plane)
     b.add_box("block", (n,) * dim, material)

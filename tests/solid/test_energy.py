@@ -6,7 +6,7 @@ import pytest
 
 import lagfsi as lf
 from lagfsi.solid.results import strain_energy
-from tests.helpers import block, forces_at
+from tests.helpers import block, energy_drift, forces_at
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -39,16 +39,5 @@ def test_undamped_cantilever_keeps_its_energy_over_20_periods():
     m, s = sim.model, sim.state
     L, H = 16 * dx, 4 * dx
     s.v[:, 1] = 0.5 * (m.X[:, 0] / L) ** 2 * sim.free[:, 1]
-    sim.forces(s)
-    e0 = strain_energy(m, s) + 0.5 * np.sum(m.mass[:, None] * s.v**2)
-    # Euler-Bernoulli plane-strain first mode (docs/validation.md §6): omega = (kL)^2 sqrt(E' H^2/(12 rho)) / L^2
-    E_ps = lf.STEEL.E / (1 - lf.STEEL.nu**2)
-    period = 2 * np.pi * L**2 / (1.875104**2 * np.sqrt(E_ps * H**2 / (12 * lf.STEEL.rho)))
-    chunk = int(period / sim.dt / 4)
-    drift = []
-    for _ in range(80):  # 20 periods, 4 samples each
-        sim.run(steps=chunk)
-        e = strain_energy(m, s) + 0.5 * np.sum(m.mass[:, None] * s.v**2)
-        drift.append(abs(e / e0 - 1))
-    assert max(drift) < 0.005
+    assert energy_drift(sim, L, H) < 0.005
     assert max(np.abs(s.u[:, 1])) > 1e-6  # it did vibrate

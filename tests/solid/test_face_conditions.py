@@ -11,7 +11,7 @@ from scipy.optimize import least_squares
 
 import lagfsi as lf
 from lagfsi.solid.tangent import Tangent
-from tests.helpers import STEELISH
+from tests.helpers import STEELISH, energy_drift
 
 E, NU, H, P = STEELISH.E, STEELISH.nu, 0.02, 1e3
 
@@ -227,19 +227,5 @@ def test_an_undamped_cantilever_clamped_at_the_face_keeps_its_energy():
     m, s = sim.model, sim.state
     L, Hb = 16 * dx, 4 * dx
     s.v[:, 1] = 0.5 * (np.clip(m.X[:, 0], 0, None) / L) ** 2 * sim.free[:, 1]
-    sim.forces(s)
-
-    def energy() -> float:
-        free = sim.free[:, 0] > 0
-        return lf.strain_energy(m, s) + 0.5 * np.sum(m.mass[free, None] * s.v[free] ** 2)
-
-    e0 = energy()
-    e_ps = lf.STEEL.E / (1 - lf.STEEL.nu**2)
-    period = 2 * np.pi * L**2 / (1.875104**2 * np.sqrt(e_ps * Hb**2 / (12 * lf.STEEL.rho)))
-    chunk = int(period / sim.dt / 4)
-    drift = []
-    for _ in range(80):  # 20 periods, 4 samples each
-        sim.run(steps=chunk)
-        drift.append(abs(energy() / e0 - 1))
-    assert max(drift) < 0.005
+    assert energy_drift(sim, L, Hb) < 0.005
     assert np.abs(s.u[:, 1]).max() > 1e-6  # it did vibrate
