@@ -127,6 +127,19 @@ class Stepper:
             self.fail(problem)
         self.keep_good()
 
+    @staticmethod
+    def checkpoint_step(data: dict, key: str, mine: float, path: str, what: str, why: str) -> float:
+        """The step [s] a checkpoint ``data`` stored under ``key``, if it is this case's
+        ``mine`` (to 1e-12); else an InputError naming ``restart`` that says which ``what``
+        differs and ``why`` it would."""
+        saved = float(data.get(key, math.nan))
+        if not math.isclose(saved, mine, rel_tol=1e-12):
+            raise InputError(
+                "restart", path, f"a checkpoint of this case (its {what} {saved:.6g} s is not "
+                f"this case's {mine:.6g} s: {why} differ)",
+            )  # fmt: skip
+        return saved
+
     def fail(self, message: str) -> None:
         """Roll back to the last good state and raise SimulationError with ``message``."""
         self.restore_good()

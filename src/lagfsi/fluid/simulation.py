@@ -179,13 +179,8 @@ class FluidSimulation(Stepper):
         nl.set_built(data["nlist.x_built"])
         nl.rebuilds = int(data["nlist.rebuilds"])
         self.state = new
-        dt0 = float(data.get("dt0", np.nan))
-        if not math.isclose(dt0, self.dt0, rel_tol=1e-12):
-            raise InputError(
-                "restart", path, f"a checkpoint of this case (its first step {dt0:.6g} s is "
-                f"not this case's {self.dt0:.6g} s: the liquid, the spacing or dt differ)",
-            )  # fmt: skip
-        self.dt0 = dt0
+        self.dt0 = self.checkpoint_step(data, "dt0", self.dt0, path, "first step",
+                                        "the liquid, the spacing or dt")  # fmt: skip
         self._good = new.snapshot()
 
     # -- results ----------------------------------------------------------------------------

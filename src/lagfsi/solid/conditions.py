@@ -174,6 +174,12 @@ class Ghosts:
             np.concatenate([c.mask for c in face]),
         )
 
+    def own(self, n: int) -> Array:
+        """Whose own energy counts, (n,): 1, and 0 for the ghosts (they store none)."""
+        w = np.ones(n)
+        w[self.idx] = 0.0
+        return w
+
     def fold(self, f: Array) -> None:
         """Fold the ghosts' forces f (N, dim) [N] onto their mirrors, in place: u_g = T u_m + c
         with T = -1 on the prescribed components and +1 on the free ones, so the force on m

@@ -64,10 +64,7 @@ class ForceEvaluator:
         self.Hdot = np.zeros(shape)
         self.Mdot = np.zeros(shape)
         # whose own energy counts: all particles but the ghosts of a condition at a face
-        self.own = None
-        if model.ghosts is not None:
-            self.own = np.ones(model.n)
-            self.own[model.ghosts.idx] = 0.0
+        self.own = None if model.ghosts is None else model.ghosts.own(model.n)
 
     def bonded_forces(self, state: State) -> None:
         """The solid's internal forces between linked particles, into ``state.f_int``."""

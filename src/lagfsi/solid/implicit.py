@@ -95,7 +95,7 @@ class Newton:
         free components, those with ||K n|| <= FLOPPY ||n|| mean|diag K| (a body not held, or
         held by rollers only). Returns [(free dofs of the body, sqrt of their masses, modes
         Q (m, r))], Q orthonormal in the mass-weighted sense (columns of sqrt(m) n)."""
-        m, st, dim = self.model, self.state, self.model.dim
+        m, st = self.model, self.state
         x = st.positions(m.X)
         scale = FLOPPY * float(np.abs(k.diagonal()).mean() or 1.0)
         out = []
@@ -106,14 +106,8 @@ class Newton:
                 continue
             mass = m.mass[members][:, None]
             r = x[members] - (mass * x[members]).sum(axis=0) / mass.sum()
-            modes = [np.eye(dim)[a][None, :].repeat(len(members), 0) for a in range(dim)]
-            axes = [(0, 1)] if dim == 2 else [(0, 1), (1, 2), (2, 0)]
-            for a, b in axes:  # the infinitesimal rotation in the (a, b) plane
-                w = np.zeros_like(r)
-                w[:, a], w[:, b] = -r[:, b], r[:, a]
-                modes.append(w)
             cols = []
-            for w in modes:
+            for w in ls.rigid_motions(r):
                 w = np.where(held, 0.0, w)
                 if not w.any():
                     continue

@@ -45,17 +45,24 @@ def method_for(dim: int, n_free: int) -> str:
     return "multigrid" if dim == 3 and n_free > DIRECT_MAX_DOFS else "direct"
 
 
-def rigid_modes(x: Array, dof: Array) -> Array:
-    """The rigid-body motions of the points ``x`` (N, dim) [m] on the free components
-    numbered by ``dof`` (N, dim) (-1 where held): (n_free, 3 in 2-D or 6 in 3-D), the
-    translations and the rotations about the centroid."""
-    n, dim = x.shape
-    r = x - x.mean(axis=0)
+def rigid_motions(r: Array) -> list[Array]:
+    """The rigid-body velocity fields of points at ``r`` (n, dim) [m] from a centre: the
+    translations along each axis, then the infinitesimal rotations in the (0, 1) plane (and
+    (1, 2), (2, 0) in 3-D); each (n, dim)."""
+    n, dim = r.shape
     modes = [np.broadcast_to(np.eye(dim)[a], (n, dim)) for a in range(dim)]
     for a, b in [(0, 1)] if dim == 2 else [(0, 1), (1, 2), (2, 0)]:
         w = np.zeros_like(r)
         w[:, a], w[:, b] = -r[:, b], r[:, a]
         modes.append(w)
+    return modes
+
+
+def rigid_modes(x: Array, dof: Array) -> Array:
+    """The rigid-body motions of the points ``x`` (N, dim) [m] on the free components
+    numbered by ``dof`` (N, dim) (-1 where held): (n_free, 3 in 2-D or 6 in 3-D), the
+    translations and the rotations about the centroid."""
+    modes = rigid_motions(x - x.mean(axis=0))
     free = dof >= 0
     out = np.zeros((int(free.sum()), len(modes)))
     for c, w in enumerate(modes):

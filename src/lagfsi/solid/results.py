@@ -139,11 +139,9 @@ def strain_energy(model: Model, state: State) -> float:
         else 0.5 * (H + Ht + np.einsum("nki,nkj->nij", H, H))
     )
     tr = np.einsum("nii->n", E)
-    own = np.ones(model.n)
-    u = state.u
+    own, u = np.ones(model.n), state.u
     if model.ghosts is not None:
-        own[model.ghosts.idx] = 0.0
-        u = model.ghosts.continued(u)
+        own, u = model.ghosts.own(model.n), model.ghosts.continued(u)
     elastic = np.sum(
         own * model.volume * (0.5 * model.lam * tr**2 + model.G * np.einsum("nij,nij->n", E, E))
     )

@@ -8,7 +8,6 @@ cause, and the simulation's state is rolled back to the last good check.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -174,12 +173,8 @@ class Simulation(Stepper):
     def restore(self, data: dict[str, np.ndarray], path: str = "checkpoint") -> None:
         """Continue from :meth:`checkpoint`'s ``data`` (of this case: same particles, the same
         stable step; InputError naming ``restart`` otherwise)."""
-        dt = float(data.get("dt", np.nan))
-        if not math.isclose(dt, self.dt, rel_tol=1e-12):
-            raise InputError(
-                "restart", path, f"a checkpoint of this case (its time step {dt:.6g} s is not "
-                f"this case's {self.dt:.6g} s: the stiffness, the masses or dt differ)",
-            )  # fmt: skip
+        dt = self.checkpoint_step(data, "dt", self.dt, path, "time step",
+                                  "the stiffness, the masses or dt")  # fmt: skip
         st = self.state
         for key, value in data.items():
             kind, _, name = key.partition(".")
@@ -268,15 +263,19 @@ class Simulation(Stepper):
         from .implicit import MAX_TANGENT_ENTRIES
         from .tangent import Tangent
 
-        if any(r.contact.friction > 0 for r in self.model.rigid):
+        if self._has_friction():
             return "relaxation"
         tangent = Tangent(self.model, self.state, self.forces, self.free)
         return "newton" if tangent.entries() <= MAX_TANGENT_ENTRIES else "relaxation"
 
+    def _has_friction(self) -> bool:
+        """A rigid body with friction: an evaluation then changes the state (stick springs)."""
+        return any(r.contact.friction > 0 for r in self.model.rigid)
+
     def _solve_newton(self, tol, rigid_displacement, callback, load_steps) -> StaticInfo:
         from .implicit import newton_static
 
-        if any(r.contact.friction > 0 for r in self.model.rigid):
+        if self._has_friction():
             raise InputError("solver", "newton", '"relaxation" for a model with friction')
         start = time.perf_counter()
         try:

@@ -109,6 +109,14 @@ class Tangent:
     def graph(self) -> tuple[sp.csr_matrix, Array, int]:
         """(the particle dependency graph, each particle's colour, the number of colours) at
         the current positions (the contact candidates move)."""
+        d = self.dependencies()
+        n = self.model.n
+        colour, ncol = _colour(d.indptr.astype(np.int64), d.indices.astype(np.int64), n)
+        return d, colour, ncol
+
+    def dependencies(self) -> sp.csr_matrix:
+        """Which particles' displacements each particle's force reads (N, N), boolean, at the
+        current positions."""
         m, st = self.model, self.state
         contacts = self.forces.contacts
         contacts.update(st.positions(m.X))
@@ -127,13 +135,11 @@ class Tangent:
             through = (d.astype(np.float64) @ link).astype(bool)
             d = (d + through + through.T).astype(bool).tocsr()
             d.sort_indices()
-        colour, ncol = _colour(d.indptr.astype(np.int64), d.indices.astype(np.int64), m.n)
-        return d, colour, ncol
+        return d
 
     def entries(self) -> int:
         """The stored entries the tangent would have (an upper bound: held rows count)."""
-        d, _, _ = self.graph()
-        return int(d.nnz) * self.model.dim**2
+        return int(self.dependencies().nnz) * self.model.dim**2
 
     def assemble(
         self, external: Array | None, callback: Callable[[], None] | None = None
