@@ -16,14 +16,18 @@ import numpy as np
 import lagfsi as lf
 
 
-def build(n_target: int) -> lf.Simulation:
-    side = max(4, round(n_target ** (1 / 3)))
+def build(n_target: int, dim: int = 3, options: lf.SolidOptions | None = None) -> lf.Simulation:
+    """A steel block of about ``n_target`` particles, its base fixed, its top pulled up at
+    0.01 m/s (also used by benchmarks/solid_order.py)."""
+    side = max(4, round(n_target ** (1 / dim)))
     dx = 0.01
-    b = lf.ModelBuilder(3, dx)
-    b.add_box("block", (side, side, side), lf.STEEL)
-    b.add(lf.fixed(lf.face_region("base", 1, "min", 2, dx), 3))
-    b.add(lf.Velocity(lf.face_region("top", 1, "max", 2, dx), (None, 0.01, None)))
-    return lf.Simulation(b.build(), log=None)
+    b = lf.ModelBuilder(dim, dx)
+    b.add_box("block", (side,) * dim, lf.STEEL)
+    b.add(lf.fixed(lf.face_region("base", 1, "min", 2, dx), dim))
+    pull = [None] * dim
+    pull[1] = 0.01
+    b.add(lf.Velocity(lf.face_region("top", 1, "max", 2, dx), tuple(pull)))
+    return lf.Simulation(b.build(options), log=None)
 
 
 def main() -> None:

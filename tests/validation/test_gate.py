@@ -152,16 +152,12 @@ def test_bad_input_is_refused_with_the_field_named():
     assert build_gate(TEST_DX).options.wall_acceleration == "none"
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="at 4 particles across the default solid is 18 % too compliant in bending "
-    "(measured tip 1.18 x Timoshenko's cantilever; 2 across: 0.36 x, far too stiff)",
-)
-def test_gate_alone_bends_like_a_cantilever():
-    b = static_bending(FULL_DX)
+@pytest.mark.parametrize("dx", [FULL_DX, FULL_DX / 2], ids=["4 across", "8 across"])
+def test_gate_alone_bends_like_a_cantilever(dx):
+    """The order-2 gate within 3 % of Timoshenko (order 1 was 18 % too soft at 4 across)."""
+    b = static_bending(dx)
     assert b["converged"]
-    assert b["tip"] == pytest.approx(b["reference"], rel=0.05)
+    assert b["tip"] == pytest.approx(b["reference"], rel=0.03)
 
 
 @pytest.mark.slow

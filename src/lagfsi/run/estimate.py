@@ -29,6 +29,10 @@ MAX_EXACT_CELLS = 2_000_000
 #: Peak bytes per particle, measured (docs/benchmarks.md: 933 for a 3-D solid, 540 for a 2-D
 #: one, 490 per fluid particle with its walls, 570 for the coupled vessel), with a 25 % margin.
 BYTES_PER_PARTICLE = {("solid", 2): 700, ("solid", 3): 1200, ("fluid", 2): 650, ("fluid", 3): 900}
+#: What the order-2 solid (solid.order = 2) adds per particle [bytes], counted from its arrays
+#: (M^-1, nq^2 float64; the fit and stress terms, 2 dim nq float64; 6 more bonds of 5 bytes)
+#: with the same 25 % margin: 2-D nq = 5, 3-D nq = 9.
+ORDER2_BYTES = {2: 500, 3: 1500}
 #: The interpreter, numba and the libraries, before any particle [bytes].
 BASE_BYTES = 400 * 2**20
 
@@ -85,6 +89,9 @@ def case_size(case: Case) -> Size:
                 for k, b in enumerate(spec.bodies))  # fmt: skip
         size.counts["solid"] = n
         size.bytes += n * BYTES_PER_PARTICLE[("solid", dim)]
+        solid = getattr(spec, "solid", None)
+        if solid is not None and getattr(solid, "order", 1) == 2:
+            size.bytes += n * ORDER2_BYTES[dim]
     if hasattr(spec, "fluid_bodies"):
         nf = sum(_shape_count(b.shape, f"case.fluid_bodies[{k}].shape", dim, dx, case)
                  for k, b in enumerate(spec.fluid_bodies))  # fmt: skip

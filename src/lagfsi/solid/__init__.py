@@ -24,9 +24,11 @@ from .integrate import (
     verlet_step,
 )
 from .material import STEEL, ElasticSolid
-from .model import DX_RANGE, Model, ModelBuilder, SolidOptions
+from .model import DX_RANGE, Model, ModelBuilder
+from .options import SolidOptions
 from .results import (
     contact_pressure,
+    displacement_gradients,
     reaction,
     rigid_reaction,
     section_average,
@@ -54,7 +56,7 @@ __all__ = [
     "BodyForce", "Displacement", "Load", "Pressure", "Traction", "Velocity", "fixed", "roller",
     "ForceEvaluator", "CHECK_COURANT", "DEFAULT_SAFETY", "MAX_COURANT", "check_dt", "stable_time_step", "verlet_step",
     "STEEL", "ElasticSolid", "DX_RANGE", "Model", "ModelBuilder", "SolidOptions",
-    "contact_pressure", "reaction", "rigid_reaction", "section_average", "strain",
+    "contact_pressure", "displacement_gradients", "reaction", "rigid_reaction", "section_average", "strain",
     "strain_energy", "stress", "von_mises",
     "Free", "HalfSpace", "ParticleRigid", "Prescribed", "RigidBox", "RigidContact",
     "RigidCylinder", "RigidDisk", "RigidSphere", "semicircle_of_particles",

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import quadratic
 from .contact import ContactList, contact_forces
 from .correspondence import (
     STRAIN_KINDS,
@@ -65,13 +66,24 @@ class ForceEvaluator:
         self.Mdot = np.zeros(shape)
         # whose own energy counts: all particles but the ghosts of a condition at a face
         self.own = None if model.ghosts is None else model.ghosts.own(model.n)
+        # order 2 (solid.quadratic): the fit D and the stress term Z (N, dim, nq), and the
+        # modulus of each particle's own energy (0 for a ghost)
+        if model.fit_Minv.shape[0]:
+            nq = model.fit_Minv.shape[1]
+            self.D = np.zeros((model.n, model.dim, nq))
+            self.Z = np.zeros((model.n, model.dim, nq))
+            self.Eh = model.E if self.own is None else model.E * self.own
+            self.eye = np.broadcast_to(np.eye(model.dim), (model.n, model.dim, model.dim))
+            self.Pv = np.zeros(shape)
 
     def bonded_forces(self, state: State) -> None:
         """The solid's internal forces between linked particles, into ``state.f_int``."""
         m = self.model
         ghosts = m.ghosts  # the ghosts of a condition at a face continue the body across it
         u = state.u if ghosts is None else ghosts.continued(state.u)
-        if m.options.model == "correspondence":
+        if m.fit_Minv.shape[0]:
+            self._second_order(state, u)
+        elif m.options.model == "correspondence":
             # the hourglass moment M is gathered into A's slot; the stress pass reads it there
             # and overwrites it with A (no P array: a state array less per particle)
             displacement_gradient(
@@ -122,6 +134,22 @@ class ForceEvaluator:
                 m.h,
                 state.f_int,
             )
+
+    def _second_order(self, state: State, u: Array) -> None:
+        """The order-2 correspondence forces (:mod:`lagfsi.solid.quadratic`)."""
+        m, q = self.model, quadratic
+        q.fit(m.X, u, m.volume, m.bond_offsets, m.bond_indices, m.fit_Minv, self.D, state.H)
+        if self.eta > 0.0:
+            v = state.v if m.ghosts is None else m.ghosts.continued(state.v)
+            q.fit(m.X, v, m.volume, m.bond_offsets, m.bond_indices, m.fit_Minv, self.Z, self.Hdot)
+            self.Pv[:] = 0.0
+            add_viscous_stress(state.H, self.Hdot, self.eye, m.lam, m.G, self.eta, self.Pv)
+        q.generalized_stress(self.D, m.fit_Minv, m.lam, m.G, m.size, self.strain,
+                             m.options.hourglass, self.Eh, self.Pv, self.Z)  # fmt: skip
+        q.forces(m.X, u, m.volume, m.bond_offsets, m.bond_indices, self.Z, self.Eh,
+                 m.options.hourglass, state.f_int)  # fmt: skip
+        if m.ghosts is not None:
+            m.ghosts.fold(state.f_int)
 
     def __call__(self, state: State, external: Array | None = None) -> None:
         """Every force at the state's displacements and velocities, into its work arrays, and

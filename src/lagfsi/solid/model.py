@@ -15,88 +15,31 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numba as nb
 import numpy as np
 
 from ..core import (
     CUBIC_SPLINE,
-    NON_NEGATIVE,
-    POSITIVE,
     Box,
-    Options,
-    Range,
     Region,
     fill,
     kernel_w,
     neighbor_csr,
-    option,
 )
 from ..errors import InputError, check_positive
 from . import conditions as bcs
+from . import quadratic
 from . import rigid as rb
-from .bonds import HORIZON_RANGE, build_bonds, shape_tensor_inverse
-from .correspondence import StrainName, hourglass_tensor, weight_classes
+from .bonds import build_bonds, shape_tensor_inverse
+from .correspondence import hourglass_tensor, weight_classes
 from .material import ElasticSolid
+from .options import SolidOptions
 from .pair_bond import pair_bond_constant
 
 Array = np.ndarray
 #: Lattice spacings accepted [m]: from a micrometre-scale lattice to a kilometre.
 DX_RANGE = (1e-9, 1e3)
-
-
-@dataclass(frozen=True)
-class SolidOptions(Options):
-    """Choices of the solid method: the ``[solid]`` table of a case file (one declaration per
-    option: see :mod:`lagfsi.core.options`)."""
-
-    TABLE = "solid"
-
-    model: Literal["correspondence", "pair_bond"] = option(
-        "correspondence",
-        "the force model: 'correspondence' (any nu: Hooke's law from E and nu through a "
-        "kernel-corrected deformation gradient) or 'pair_bond' (the seed paper's central "
-        "springs; pins nu to 1/4, 1/3 in plane stress)",
-    )
-    strain: StrainName = option(
-        "svk",
-        "the stress law: 'svk' (St Venant-Kirchhoff, finite strain, rotation-safe) or 'linear' "
-        "(small strain, small rotations)",
-    )
-    horizon_dx: float = option(
-        1.99,
-        "bond horizon / dx: particles closer than this in the reference state are linked; 1.99 "
-        "links each particle to the 3^dim - 1 cubes it touches (face, edge, corner)",
-        unit="dx",
-        range=HORIZON_RANGE,
-    )
-    hourglass: float = option(
-        0.5,
-        "alpha, the weight of the hourglass energy (alpha/4) sum c_ij |F_i X_ij - x_ij|^2; acts "
-        "only on non-affine motion (0.5 makes the checkerboard mode as stiff as a short wave)",
-        range=NON_NEGATIVE,
-    )
-    contact_stiffness: float = option(
-        1.0,
-        "kappa, the penalty of unlinked contact relative to a particle cube's stiffness",
-        range=POSITIVE,
-    )
-    viscosity: float = option(
-        0.0,
-        "beta, Kelvin-Voigt damping (correspondence only): a viscous stress eta (lambda tr(D) I "
-        "+ 2 G D), eta = beta dx / c_P, so the damping ratio is beta omega dx / (2 c_P); the "
-        "stable step shrinks by sqrt(1 + beta^2) - beta",
-        range=Range(0.0, 0.25),
-    )
-
-    def check(self) -> None:
-        if self.viscosity > 0 and self.model != "correspondence":
-            raise InputError(
-                f"{self.table}.viscosity",
-                self.viscosity,
-                '0 for the "pair_bond" model (no damping there)',
-            )
 
 
 @dataclass
@@ -133,6 +76,10 @@ class Model:
     bond_indices: Array  # (M,) int32
     Kinv: Array  # (N, dim, dim) inverse reference shape tensor [1/m^2]
     hourglass_moment: Array  # (N, dim, dim) C_i of the hourglass energy (solid.hourglass_tensor)
+    # order 2 (solid.quadratic): M_i^-1 of the quadratic fit (N, nq, nq), (0, nq, nq) else, and
+    # each particle's fitted order (N,) int8: 2, or 1 where its family is too flat
+    fit_Minv: Array
+    fit_order: Array
     weight_table: Array  # (K,) the distinct bond kernel weights w [1/m^dim] (solid.bond_weights)
     weight_class: Array  # (M,) uint8/16 or int32: bond k's weight is weight_table[weight_class[k]]
     pair_c: Array  # (N,) calibrated bond constant; pair_bond only (else empty)
@@ -186,6 +133,11 @@ class Model:
             f"{nb} bond entries ({nb / max(self.n, 1):.1f} per particle), solid model "
             f"{self.options.model}/{self.options.strain}, horizon {self.options.horizon_dx:g} dx"
         )
+        if self.fit_Minv.shape[0]:
+            low = int(np.count_nonzero(self.fit_order < 2))
+            text += (
+                f", order 2 ({low} particles with a family too flat for it fall back to order 1)"
+            )
         if self.rigid:
             parts = [
                 f"{r.name} ({type(r.shape).__name__}, {type(r.motion).__name__.lower()}, "
@@ -340,6 +292,11 @@ class ModelBuilder:
         Kinv = shape_tensor_inverse(X, vol, offsets, indices, h)
         hourglass_moment = hourglass_tensor(X, vol, offsets, indices, E, h)
         weight_table, weight_class = weight_classes(X, offsets, indices, h)
+        if opts.model == "correspondence" and opts.order == 2:
+            fit_Minv, fit_order = quadratic.fit_inverse(X, vol, offsets, indices, self.dx)
+        else:
+            fit_Minv = np.zeros((0, quadratic.n_basis(self.dim), quadratic.n_basis(self.dim)))
+            fit_order = np.ones(n, np.int8)
         pair_c = np.zeros(0)
         pair_beta = 1.0
         nu_pinned = None
@@ -383,6 +340,8 @@ class ModelBuilder:
             bond_indices=indices,
             Kinv=Kinv,
             hourglass_moment=hourglass_moment,
+            fit_Minv=fit_Minv,
+            fit_order=fit_order,
             weight_table=weight_table,
             weight_class=weight_class,
             pair_c=pair_c,

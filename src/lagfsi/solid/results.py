@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from .correspondence import displacement_gradient
+from . import quadratic
+from .correspondence import STRAIN_KINDS, displacement_gradient
 from .integrate import constrained_mask
 from .model import Model
 from .pair_bond import pair_bond_virial_stress
@@ -22,11 +23,17 @@ Array = np.ndarray
 def displacement_gradients(model: Model, state: State) -> Array:
     """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh; the ghosts of
     a condition at a face continue the body, as the forces see it)."""
+    u = state.u if model.ghosts is None else model.ghosts.continued(state.u)
+    if model.fit_Minv.shape[0]:  # order 2: the quadratic fit's gradient part
+        D = np.zeros((model.n, model.dim, model.fit_Minv.shape[1]))
+        quadratic.fit(model.X, u, model.volume, model.bond_offsets, model.bond_indices,
+                      model.fit_Minv, D)  # fmt: skip
+        return np.ascontiguousarray(D[:, :, : model.dim])
     H = np.zeros((model.n, model.dim, model.dim))
     moment = np.zeros_like(H)  # the hourglass moment, not needed here
     displacement_gradient(
         model.X,
-        state.u if model.ghosts is None else model.ghosts.continued(state.u),
+        u,
         model.volume,
         model.bond_offsets,
         model.bond_indices,
@@ -126,11 +133,14 @@ def strain_energy(model: Model, state: State) -> float:
     energy (alpha/4) sum_i sum_j c_ij |F_i X_ij - x_ij|^2 (lagfsi.solid.correspondence), whose negative
     gradient the internal forces are. psi = lambda/2 tr(E)^2 + G E:E with E the Green strain
     (St Venant-Kirchhoff) or the small strain ("linear"). The ghosts of a condition at a face
-    store none (lagfsi.solid.conditions)."""
+    store none (lagfsi.solid.conditions). Order 2: the energy of lagfsi.solid.quadratic
+    (with each cube's correction and the fit-residual hourglass energy)."""
     from ..core import CUBIC_SPLINE, kernel_w_many
 
     if model.options.model != "correspondence":
         raise ValueError("strain_energy is defined for the correspondence model")
+    if model.fit_Minv.shape[0]:
+        return _second_order_energy(model, state)
     H = displacement_gradients(model, state)
     Ht = np.swapaxes(H, 1, 2)
     E = (
@@ -155,6 +165,22 @@ def strain_energy(model: Model, state: State) -> float:
     e = np.einsum("nab,nb->na", H[row], Xij) - uij
     hourglass = np.sum(own[row] * c * np.sum(e * e, axis=1))
     return float(elastic + 0.25 * model.options.hourglass * hourglass)
+
+
+def _second_order_energy(model: Model, state: State) -> float:
+    own, u = np.ones(model.n), state.u
+    if model.ghosts is not None:
+        own, u = model.ghosts.own(model.n), model.ghosts.continued(u)
+    D = np.zeros((model.n, model.dim, model.fit_Minv.shape[1]))
+    quadratic.fit(model.X, u, model.volume, model.bond_offsets, model.bond_indices,
+                  model.fit_Minv, D)  # fmt: skip
+    out = np.zeros(model.n)
+    quadratic.energies(
+        model.X, u, model.volume, model.bond_offsets, model.bond_indices, D, model.lam,
+        model.G, model.size, STRAIN_KINDS[model.options.strain], model.options.hourglass,
+        model.E * own, out,
+    )  # fmt: skip
+    return float(out.sum())
 
 
 def rigid_index(model: Model, name: str) -> int:

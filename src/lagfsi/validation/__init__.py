@@ -12,6 +12,7 @@ from collections.abc import Callable
 
 from . import cases
 from .bar import compression, shear, tension
+from .bending import bending
 from .dambreak import dambreak
 from .fluid import hydrostatic, poiseuille
 from .gate import gate
@@ -21,6 +22,7 @@ from .patch import patch
 from .plots import summary_figure
 from .report import CaseResult, format_table, write_json_atomic
 from .report_md import write_report, write_results
+from .turek_hron import csm
 from .vessel import vessel
 
 CASES: dict[str, Callable[[], CaseResult]] = {
@@ -36,6 +38,8 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "poiseuille": poiseuille,
     "vessel": vessel,
     "gate": gate,
+    "bending": bending,
+    "csm": csm,
 }
 
 #: The quick start: one solid case of each kind (tension, shear, the patch test) and the

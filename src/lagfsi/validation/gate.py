@@ -51,7 +51,7 @@ import time
 
 import numpy as np
 
-from ..core import Box, Region, slab_region
+from ..core import Box, Region, face_region
 from ..errors import InputError, SimulationError, check_positive
 from ..fluid import WATER, FluidBuilder, FluidModel, FluidOptions
 from ..fsi import CoupledSimulation, CouplingOptions
@@ -94,6 +94,11 @@ TOLERANCE = 0.15  # the issue's target on the peak horizontal displacement
 #: the same to 0.05 mm there; at dx = 1.25 mm the peak goes from 43.27 to 43.06 mm. The
 #: damping ratio of the gate's first bending mode is ~1e-5. It shrinks the solid step by 0.9.
 GATE_DAMPING = 0.1
+#: The gate's solid: order 2 (a gate 4 particles thick bends within 2 % of Timoshenko's
+#: cantilever; order 1 is 18 % too soft there: docs/validation.md §8, §10), with that damping.
+GATE_SOLID = SolidOptions(order=2, horizon_dx=2.01, viscosity=GATE_DAMPING)
+#: Target on the gate alone against Timoshenko (the cantilever's at 4 particles across).
+STATIC_TOLERANCE = 0.03
 
 
 def gate_fluid_options() -> FluidOptions:
@@ -118,18 +123,27 @@ def gate_rows(dx: float) -> tuple[int, int]:
 
 def gate_solid(dx: float = FULL_DX, gravity: bool = True) -> ModelBuilder:
     """The gate's solid builder: a box GATE_THICKNESS x (all rows) dx of RUBBER with its lower
-    left corner at (GATE_X, 0), plane strain, the rows above CLAMP_Y fixed (region "clamp"),
-    and gravity on it if ``gravity``."""
+    left corner at (GATE_X, 0), plane strain, the CLAMP_ROWS rows above CLAMP_Y fixed at
+    their face (region "clamp", ``at = "face"``: the free part's length is from y = CLAMP_Y
+    down), and gravity on it if ``gravity``."""
     n_thick = _count("gate thickness", GATE_THICKNESS, dx)
     if n_thick < 2:
         raise InputError("dx", dx, "a spacing with at least 2 particles across the 5 mm gate")
     _, rows = gate_rows(dx)
     sb = ModelBuilder(2, dx, "strain")
     sb.add_box("gate", (n_thick, rows), RUBBER, origin=(GATE_X, 0.0))
-    sb.add(fixed(slab_region("clamp", 1, CLAMP_Y, math.inf), 2))
+    sb.add(fixed(face_region("clamp", 1, "max", CLAMP_ROWS, dx), 2, at="face"))
     if gravity:
         sb.add(BodyForce((0.0, -G)))
     return sb
+
+
+def gate_solid_options(dx: float) -> SolidOptions:
+    """GATE_SOLID, or order 1 with the same damping where the gate is under 3 particles
+    thick (too thin for the quadratic fit: order 2 would fall back to order 1 everywhere)."""
+    if round(GATE_THICKNESS / dx) >= 3:
+        return GATE_SOLID
+    return SolidOptions(viscosity=GATE_DAMPING)
 
 
 def gate_models(
@@ -147,7 +161,7 @@ def gate_models(
         raise InputError("c0", c0, f"a sound speed >= 10 sqrt(2 g H) = {10 * u_max:.4g} m/s")
     _count("water width", WATER_WIDTH, dx)
     _count("water height", WATER_HEIGHT, dx)
-    solid = gate_solid(dx, gate_gravity).build(SolidOptions(viscosity=GATE_DAMPING))
+    solid = gate_solid(dx, gate_gravity).build(gate_solid_options(dx))
     y_top = gate_rows(dx)[1] * dx
     fb = FluidBuilder(2, dx, WATER.with_sound_speed(c0), gravity=(0.0, -G))
     fb.add_fluid(
@@ -229,7 +243,7 @@ def static_bending(dx: float = FULL_DX, q: float = 10.0, tol: float = 1e-6) -> d
     sb = gate_solid(dx, gravity=False)
     wet = Region("wet", lambda X: (X[:, 0] < GATE_X + dx) & (X[:, 1] < CLAMP_Y))
     sb.add(Traction(wet, (q, 0.0)))
-    model = sb.build()
+    model = sb.build(SolidOptions(**{**vars(gate_solid_options(dx)), "viscosity": 0.0}))
     sim = Simulation(model, log=None)
     info = sim.solve_static(tol=tol, solver="newton")
     row, _ = tip_particles(model)
@@ -330,7 +344,7 @@ def gate(
             "the bottom row's mean vertical peak vs SPHinXsys's corner")  # fmt: skip
     if static_check:
         b = static_bending(dx)
-        res.add("static_bending_tip", b["tip"], b["reference"], None,
+        res.add("static_bending_tip", b["tip"], b["reference"], STATIC_TOLERANCE,
                 "the gate alone under 10 Pa on its wet face vs Timoshenko's cantilever (plane "
                 f"strain): the solid's bending stiffness at {round(GATE_THICKNESS / dx)} "
                 f"particles across (Newton: {'converged' if b['converged'] else 'NOT converged'}"

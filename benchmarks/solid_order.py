@@ -1,0 +1,50 @@
+"""The cost of the order-2 solid against order 1: wall time per dynamic step, same run.
+
+A steel block in dynamic tension (base fixed, top pulled at 0.01 m/s), 2-D and 3-D, built
+with ``SolidOptions()`` (order 1, horizon 1.99 dx) and ``SolidOptions(order=2,
+horizon_dx=2.01)``. The two are timed in turns, ``--repeats`` times, after a compile run;
+prints the medians and their ratio. Run: ``python benchmarks/solid_order.py``
+(``--n2 100000 --n3 30000 --steps 20 --repeats 5``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from solid_throughput import build
+
+import lagfsi as lf
+
+OPTIONS = {"order 1": lf.SolidOptions(), "order 2": lf.SolidOptions(order=2, horizon_dx=2.01)}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--n2", type=int, default=100_000)
+    p.add_argument("--n3", type=int, default=30_000)
+    p.add_argument("--steps", type=int, default=20)
+    p.add_argument("--repeats", type=int, default=5)
+    args = p.parse_args()
+    print("| case | particles | order 1 [ms/step] | order 2 [ms/step] | ratio |")
+    print("|---|---|---|---|---|")
+    for dim, n in ((2, args.n2), (3, args.n3)):
+        for opts in OPTIONS.values():
+            build(100, dim, opts).run(steps=2)  # compile (or load from the on-disk cache)
+        sims = {k: build(n, dim, o) for k, o in OPTIONS.items()}
+        times: dict[str, list[float]] = {k: [] for k in sims}
+        for _ in range(args.repeats):
+            for k, sim in sims.items():
+                t0 = time.perf_counter()
+                sim.run(steps=args.steps)
+                times[k].append((time.perf_counter() - t0) / args.steps)
+        med = {k: 1e3 * statistics.median(v) for k, v in times.items()}
+        print(
+            f"| {dim}-D block | {sims['order 1'].model.n} | {med['order 1']:.2f} | "
+            f"{med['order 2']:.2f} | {med['order 2'] / med['order 1']:.2f} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
