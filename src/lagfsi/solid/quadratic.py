@@ -422,4 +422,91 @@ def _stress_kernels(dim: int, svk: bool):
                     hg += volume[j] / r2 * e * e
             out[i] = volume[i] * (psi + 0.25 * alpha * Eh[i] * hg)
 
+    if dim == 2:
+        stress = _plane_stress_kernel(svk)
     return stress, energy
+
+
+@nb.njit(cache=True, inline="always")
+def _pk2_2(e00, e11, e01, lam, g):
+    """2-D S = lam tr(E) I + 2 G E as (S00, S11, S01), and psi = S:E / 2 [Pa]."""
+    lt = lam * (e00 + e11)
+    s00, s11, s01 = 2.0 * g * e00 + lt, 2.0 * g * e11 + lt, 2.0 * g * e01
+    return s00, s11, s01, 0.5 * (s00 * e00 + s11 * e11) + s01 * e01
+
+
+@functools.cache
+def _plane_stress_kernel(svk: bool):
+    """The 2-D stress kernel in scalars (the generic one's small matrices live in scratch
+    arrays): the same T = d psi / d D and Z, column order (x, y, xx, yy, xy)."""
+
+    @nb.njit(parallel=True, cache=True)
+    def stress2(D, Minv, lam, G, size, alpha, Eh, Pextra, Z):
+        viscous = Pextra.shape[0] > 0
+        for i in nb.prange(D.shape[0]):
+            if Eh[i] == 0.0:
+                Z[i] = 0.0
+                continue
+            la, g, c = lam[i], G[i], size[i] ** 2 / 12.0
+            h00, h01, h10, h11 = D[i, 0, 0], D[i, 0, 1], D[i, 1, 0], D[i, 1, 1]
+            f00, f01, f10, f11 = 1.0 + h00, h01, h10, 1.0 + h11
+            if svk:
+                e00 = 0.5 * (f00 * f00 + f10 * f10 - 1.0)
+                e11 = 0.5 * (f01 * f01 + f11 * f11 - 1.0)
+                e01 = 0.5 * (f00 * f01 + f10 * f11)
+            else:
+                e00, e11, e01 = h00, h11, 0.5 * (h01 + h10)
+            s00, s11, s01, _ = _pk2_2(e00, e11, e01, la, g)
+            if svk:  # P = F S
+                t00, t01 = f00 * s00 + f01 * s01, f00 * s01 + f01 * s11
+                t10, t11 = f10 * s00 + f11 * s01, f10 * s01 + f11 * s11
+            else:
+                t00, t01, t10, t11 = s00, s01, s01, s11
+            if viscous:
+                t00 += Pextra[i, 0, 0]
+                t01 += Pextra[i, 0, 1]
+                t10 += Pextra[i, 1, 0]
+                t11 += Pextra[i, 1, 1]
+            # the cube's correction, a = x then y: G_a = [[g00, g01], [g10, g11]], G_a[k, b] = u_k,ab
+            t02 = t03 = t04 = t12 = t13 = t14 = 0.0
+            for a in range(2):
+                if a == 0:  # G_x: (u_k,xx, u_k,xy)
+                    g00, g01, g10, g11 = D[i, 0, 2], D[i, 0, 4], D[i, 1, 2], D[i, 1, 4]
+                else:  # G_y: (u_k,xy, u_k,yy)
+                    g00, g01, g10, g11 = D[i, 0, 4], D[i, 0, 3], D[i, 1, 4], D[i, 1, 3]
+                if svk:  # E'_a = sym(F^T G_a)
+                    q00 = f00 * g00 + f10 * g10
+                    q11 = f01 * g01 + f11 * g11
+                    q01 = 0.5 * (f00 * g01 + f10 * g11 + f01 * g00 + f11 * g10)
+                else:
+                    q00, q11, q01 = g00, g11, 0.5 * (g01 + g10)
+                r00, r11, r01, _ = _pk2_2(q00, q11, q01, la, g)
+                if svk:  # Pi_a = c F S'; d psi_c / dF = c G_a S'
+                    p00, p01 = c * (f00 * r00 + f01 * r01), c * (f00 * r01 + f01 * r11)
+                    p10, p11 = c * (f10 * r00 + f11 * r01), c * (f10 * r01 + f11 * r11)
+                    t00 += c * (g00 * r00 + g01 * r01)
+                    t01 += c * (g00 * r01 + g01 * r11)
+                    t10 += c * (g10 * r00 + g11 * r01)
+                    t11 += c * (g10 * r01 + g11 * r11)
+                else:
+                    p00, p01, p10, p11 = c * r00, c * r01, c * r01, c * r11
+                if a == 0:  # Pi_x[:, x] -> column xx, Pi_x[:, y] -> column xy
+                    t02 += p00
+                    t12 += p10
+                    t04 += p01
+                    t14 += p11
+                else:  # Pi_y[:, x] -> column xy, Pi_y[:, y] -> column yy
+                    t04 += p00
+                    t14 += p10
+                    t03 += p01
+                    t13 += p11
+            ha = 0.5 * alpha * Eh[i]
+            for b in range(5):
+                m0, m1, m2, m3, m4 = (Minv[i, 0, b], Minv[i, 1, b], Minv[i, 2, b],
+                                      Minv[i, 3, b], Minv[i, 4, b])  # fmt: skip
+                Z[i, 0, b] = (t00 * m0 + t01 * m1 + t02 * m2 + t03 * m3 + t04 * m4
+                              - ha * D[i, 0, b])  # fmt: skip
+                Z[i, 1, b] = (t10 * m0 + t11 * m1 + t12 * m2 + t13 * m3 + t14 * m4
+                              - ha * D[i, 1, b])  # fmt: skip
+
+    return stress2
