@@ -68,7 +68,7 @@ class ForceEvaluator:
         self.own = None if model.ghosts is None else model.ghosts.own(model.n)
         # order 2 (solid.quadratic): the fit D and the stress term Z (N, dim, nq), and the
         # modulus of each particle's own energy (0 for a ghost)
-        if model.fit_Minv.shape[0]:
+        if model.second_order:
             nq = model.fit_Minv.shape[1]
             self.D = np.zeros((model.n, model.dim, nq))
             self.Z = np.zeros((model.n, model.dim, nq))
@@ -81,7 +81,7 @@ class ForceEvaluator:
         m = self.model
         ghosts = m.ghosts  # the ghosts of a condition at a face continue the body across it
         u = state.u if ghosts is None else ghosts.continued(state.u)
-        if m.fit_Minv.shape[0]:
+        if m.second_order:
             self._second_order(state, u)
         elif m.options.model == "correspondence":
             # the hourglass moment M is gathered into A's slot; the stress pass reads it there

@@ -101,6 +101,11 @@ class Model:
         return (1.01 * self.dx) ** 2
 
     @property
+    def second_order(self) -> bool:
+        """Whether the forces are order 2's (solid.order = 2, lagfsi.solid.quadratic)."""
+        return self.fit_Minv.shape[0] > 0
+
+    @property
     def reach(self) -> int:
         """How many lattice layers a bond family reaches: ceil(horizon/dx) - 1."""
         return int(np.ceil(self.options.horizon_dx - 1e-9)) - 1
@@ -133,7 +138,7 @@ class Model:
             f"{nb} bond entries ({nb / max(self.n, 1):.1f} per particle), solid model "
             f"{self.options.model}/{self.options.strain}, horizon {self.options.horizon_dx:g} dx"
         )
-        if self.fit_Minv.shape[0]:
+        if self.second_order:
             low = int(np.count_nonzero(self.fit_order < 2))
             text += (
                 f", order 2 ({low} particles with a family too flat for it fall back to order 1)"

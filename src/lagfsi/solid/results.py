@@ -24,12 +24,12 @@ def displacement_gradients(model: Model, state: State) -> Array:
     """H = grad u = F - I, (N, dim, dim), at the current state (computed afresh; the ghosts of
     a condition at a face continue the body, as the forces see it)."""
     u = state.u if model.ghosts is None else model.ghosts.continued(state.u)
-    if model.fit_Minv.shape[0]:  # order 2: the quadratic fit's gradient part
+    H = np.zeros((model.n, model.dim, model.dim))
+    if model.second_order:  # the quadratic fit's gradient part
         D = np.zeros((model.n, model.dim, model.fit_Minv.shape[1]))
         quadratic.fit(model.X, u, model.volume, model.bond_offsets, model.bond_indices,
-                      model.fit_Minv, D)  # fmt: skip
-        return np.ascontiguousarray(D[:, :, : model.dim])
-    H = np.zeros((model.n, model.dim, model.dim))
+                      model.fit_Minv, D, H)  # fmt: skip
+        return H
     moment = np.zeros_like(H)  # the hourglass moment, not needed here
     displacement_gradient(
         model.X,
@@ -139,7 +139,7 @@ def strain_energy(model: Model, state: State) -> float:
 
     if model.options.model != "correspondence":
         raise ValueError("strain_energy is defined for the correspondence model")
-    if model.fit_Minv.shape[0]:
+    if model.second_order:
         return _second_order_energy(model, state)
     H = displacement_gradients(model, state)
     Ht = np.swapaxes(H, 1, 2)

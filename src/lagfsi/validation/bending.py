@@ -21,6 +21,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 
@@ -84,7 +85,7 @@ def quadratic_patch_run(
     4 layers at each end only, its sides free; else a block with the field (bending plus
     affine) on all its boundary layers."""
     dim = 3 if plane == "3d" else 2
-    opts = SolidOptions(**{**vars(options), "strain": "linear"})
+    opts = dataclasses.replace(options, strain="linear")
     dx = 0.01
     reach = int(np.ceil(opts.horizon_dx - 1e-9)) - 1
     if free_surfaces:

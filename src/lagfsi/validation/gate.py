@@ -45,6 +45,7 @@ it is held here, so nothing is judged against it.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import time
@@ -243,7 +244,7 @@ def static_bending(dx: float = FULL_DX, q: float = 10.0, tol: float = 1e-6) -> d
     sb = gate_solid(dx, gravity=False)
     wet = Region("wet", lambda X: (X[:, 0] < GATE_X + dx) & (X[:, 1] < CLAMP_Y))
     sb.add(Traction(wet, (q, 0.0)))
-    model = sb.build(SolidOptions(**{**vars(gate_solid_options(dx)), "viscosity": 0.0}))
+    model = sb.build(dataclasses.replace(gate_solid_options(dx), viscosity=0.0))
     sim = Simulation(model, log=None)
     info = sim.solve_static(tol=tol, solver="newton")
     row, _ = tip_particles(model)
