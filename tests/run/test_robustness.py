@@ -82,8 +82,17 @@ def test_sigkill_during_output_leaves_the_previous_files_whole(tmp_path):
     """Kill a run that writes frames and checkpoints continuously, at several moments: every
     file left behind parses completely (the writes are atomic renames)."""
     out = tmp_path / "run"
-    for delay in (3.0, 3.7, 4.3):
+    for delay in (0.5, 1.0, 1.5):
         proc = subprocess.Popen([sys.executable, "-c", KILL_SCRIPT, str(out)])
+        # kill it while it writes: a given time after its first frame (on a busy machine its
+        # start-up alone can take longer than a fixed wait), or after 60 s
+        start = time.monotonic()
+        while (
+            time.monotonic() - start < 60
+            and proc.poll() is None
+            and not (out.is_dir() and any(n.endswith(".vtu") for n in os.listdir(out)))
+        ):
+            time.sleep(0.05)
         time.sleep(delay)
         proc.send_signal(signal.SIGKILL)
         proc.wait()
