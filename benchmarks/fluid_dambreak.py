@@ -19,8 +19,8 @@ import numba
 import numpy as np
 
 from lagfsi.core.geometry import Box
+from lagfsi.fluid.builder import FluidBuilder
 from lagfsi.fluid.liquid import Fluid
-from lagfsi.fluid.model import FluidBuilder
 from lagfsi.fluid.options import FluidOptions
 from lagfsi.fluid.simulation import FluidSimulation
 

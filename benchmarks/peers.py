@@ -78,8 +78,8 @@ def lagfsi_dambreak(
     the renormalised density gradient, one more pass; "molteni": none); return (fluid
     particles, loop seconds)."""
     from lagfsi.core.geometry import Box
+    from lagfsi.fluid.builder import FluidBuilder
     from lagfsi.fluid.liquid import Fluid
-    from lagfsi.fluid.model import FluidBuilder
     from lagfsi.fluid.options import FluidOptions
     from lagfsi.fluid.simulation import FluidSimulation
 

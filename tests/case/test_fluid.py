@@ -9,8 +9,8 @@ from lagfsi.case import Case, SolidCase
 from lagfsi.case.fluid import FluidCase
 from lagfsi.core.geometry import Box
 from lagfsi.errors import InputError
+from lagfsi.fluid.builder import FluidBuilder
 from lagfsi.fluid.liquid import Fluid
-from lagfsi.fluid.model import FluidBuilder
 from lagfsi.fluid.options import FluidOptions
 from lagfsi.validation.cases import CASES_DIR
 from lagfsi.validation.cases import data as builtin_case_dict

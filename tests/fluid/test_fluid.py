@@ -10,8 +10,9 @@ from lagfsi.core.geometry import Box, Disk
 from lagfsi.core.kernels import kernel_w
 from lagfsi.core.neighbors import brute_force_csr_periodic, neighbor_csr_periodic
 from lagfsi.errors import InputError, SimulationError
+from lagfsi.fluid.builder import FluidBuilder
 from lagfsi.fluid.liquid import WATER, Fluid, eos_density, eos_pressure
-from lagfsi.fluid.model import FluidBuilder, FluidState
+from lagfsi.fluid.model import FluidState
 from lagfsi.fluid.options import FluidOptions
 from lagfsi.fluid.simulation import FluidSimulation
 from lagfsi.fluid.step import VerletList, fluid_rates, time_step_limits

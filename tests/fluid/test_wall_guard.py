@@ -9,8 +9,9 @@ import pytest
 
 from lagfsi.core.geometry import Box
 from lagfsi.errors import InputError
+from lagfsi.fluid.builder import FluidBuilder
 from lagfsi.fluid.liquid import Fluid
-from lagfsi.fluid.model import FluidBuilder, FluidState
+from lagfsi.fluid.model import FluidState
 from lagfsi.fluid.options import FluidOptions
 from lagfsi.fluid.simulation import FluidSimulation
 from lagfsi.fluid.step import VerletList, fluid_rates

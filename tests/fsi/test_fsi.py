@@ -15,8 +15,8 @@ import pytest
 import lagfsi as lf
 from lagfsi.core.geometry import Disk
 from lagfsi.errors import InputError, SimulationError
+from lagfsi.fluid.builder import FluidBuilder
 from lagfsi.fluid.liquid import WATER
-from lagfsi.fluid.model import FluidBuilder
 from lagfsi.fluid.options import FluidOptions
 from lagfsi.fsi.coupling import CouplingOptions
 from lagfsi.fsi.simulation import CoupledSimulation
@@ -39,11 +39,12 @@ def small_vessel(method="wall", p0=1e6, velocity=None, plane="strain", shift=0.0
     return CoupledSimulation(solid, fluid, opts, log=None)
 
 
-@pytest.mark.parametrize("method", ["wall", "repulsive"])
-def test_total_momentum_is_conserved_to_round_off(method):
+@pytest.mark.parametrize("method, guard", [("wall", False), ("repulsive", False), ("wall", True)])
+def test_total_momentum_is_conserved_to_round_off(method, guard):
     # the water moves at 3 m/s to the right and hits the ring: momentum moves from the fluid
-    # to the solid, the total stays
-    sim = small_vessel(method, velocity=(3.0, 0.0))
+    # to the solid, the total stays (with guard_solid the guard's pushes too)
+    kw = {"guard_solid": True} if guard else {}
+    sim = small_vessel(method, velocity=(3.0, 0.0), **kw)
     p_start = sim.momentum()
     scale = float(np.sum(sim.fstate.mass[: sim.fluid.n_fluid]) * 3.0)
     sim.run(steps=200)
@@ -259,3 +260,25 @@ def test_explicit_points_with_bad_volumes_are_refused():
         fb.add_fluid_points(pts, volume=[DX * DX, 0.1 * DX * DX])
     with pytest.raises(InputError, match="fluid.mass_at"):
         fb.add_fluid_points(pts, mass_at="later")
+
+
+def test_the_solid_guard_pushes_a_fluid_particle_off_the_solid_and_back_on_it():
+    sim = small_vessel("wall", guard_solid=True)
+    fs = sim.fstate
+    nf, first = fs.n_fluid, sim.first_solid
+    # put fluid particle 0 a quarter spacing from solid particle 0, moving at it
+    fs.x[0] = fs.x[first] + np.array([0.25 * DX, 0.0])
+    fs.v[0] = np.array([-1.0, 0.0])
+    sim.nlist.update(fs, force=True)
+    base = small_vessel("wall")
+    base.fstate = fs.copy()
+    base.nlist.update(base.fstate, force=True)
+    sim._rates(sim.dt)
+    base._rates(base.dt)
+    i = int(np.flatnonzero(sim.fstate.ids == 0)[0])
+    j = int(np.flatnonzero(base.fstate.ids == 0)[0])
+    push = sim.fstate.a[i] - base.fstate.a[j]
+    assert push[0] > 0.0  # away from the solid particle, along +x
+    gained = np.sum(sim.f_solid - base.f_solid, axis=0)
+    assert gained == pytest.approx(-sim.fstate.mass[i] * push, rel=1e-9, abs=1e-9)
+    assert nf == sim.fstate.n_fluid

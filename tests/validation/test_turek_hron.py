@@ -52,3 +52,17 @@ def test_csm3_at_8_across_swings_with_the_papers_amplitude_and_frequency():
 )
 def test_csm3_at_8_across_swings_about_the_papers_mean():
     assert _csm3_8()["mean"] == pytest.approx(CSM3["uy_mean"], rel=0.02)
+
+
+@pytest.mark.slow
+def test_fsi1_case_builds_its_flag_behind_the_cylinder_and_the_flow_pushes_it():
+    """The coupled case file: 4 particles across the flag, clamped inside the cylinder, the
+    cylinder's wall cut where the flag passes; a short run takes water in and out and pushes
+    the flag downstream (a coarse look, not the benchmark: that is `lagfsi validate
+    turek_hron_fsi1`)."""
+    from lagfsi.validation.turek_hron_fsi import fsi1_run
+
+    r = fsi1_run(t_end=0.3, sample_dt=0.05)
+    assert r["n_solid"] == 72 * 4
+    assert np.all(r["force"][:, 0] > 0.0)  # the drag on cylinder + flag, once the flow runs
+    assert r["disp"][-1, 0] > 0.0  # point A moves downstream as the flow starts

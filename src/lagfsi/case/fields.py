@@ -2,7 +2,7 @@
 points in a CSV file, evaluated at the particles.
 
 An expression (e.g. ``"sin(2*pi*x)*cos(2*pi*y)"``) may use the coordinates ``x``, ``y``, ``z``
-[m], numbers, ``pi`` and ``e``, the operators ``+ - * / ** %`` and the functions in
+[m] (and the time ``t`` [s] where a field may change in time, as an inflow's), numbers, ``pi`` and ``e``, the operators ``+ - * / ** %`` and the functions in
 :data:`FUNCTIONS`; nothing else is evaluated (the expression is parsed, checked node by node
 and then computed with NumPy), so a case file cannot run code. A CSV file holds one point per
 row, ``x, y[, z]`` then the field's components; values are interpolated linearly between the
@@ -53,26 +53,46 @@ def _check(node: ast.AST, names: set[str], field: str, text: str) -> None:
         refuse(f"not {type(n).__name__}")
 
 
-def evaluate(text: str, points: np.ndarray, field: str) -> np.ndarray:
-    """The expression ``text`` at ``points`` (n, dim) [m]: (n,) values. InputError naming
-    ``field`` if it is not such an expression or gives non-finite values."""
-    dim = points.shape[1]
-    names = {"x", "y", "z"}
-    try:
-        tree = ast.parse(str(text), mode="eval")
-    except SyntaxError as exc:
-        raise InputError(field, text, f"an arithmetic expression ({exc.msg})") from None
-    _check(tree, names, field, text)
-    env = {**FUNCTIONS, **CONSTANTS, "__builtins__": {}}
-    for a, name in enumerate(("x", "y", "z")):
-        env[name] = points[:, a] if a < dim else np.zeros(points.shape[0])
-    with np.errstate(all="ignore"):
-        out = np.broadcast_to(np.asarray(eval(compile(tree, field, "eval"), env), float),
-                              (points.shape[0],)).copy()  # fmt: skip
-    if not np.all(np.isfinite(out)):
-        bad = int(np.flatnonzero(~np.isfinite(out))[0])
-        raise InputError(field, text, f"finite values (not at {points[bad].tolist()} m)")
-    return out
+class Expression:
+    """An arithmetic expression (module docstring) parsed and checked once, for evaluating
+    often (an inflow's velocity, every step): ``Expression(text, field, timed)(points, t)``.
+    InputError naming ``field`` if it is not such an expression."""
+
+    def __init__(self, text: str, field: str, timed: bool = False) -> None:
+        self.text, self.field, self.timed = str(text), field, timed
+        names = {"x", "y", "z"} | ({"t"} if timed else set())
+        try:
+            tree = ast.parse(self.text, mode="eval")
+        except SyntaxError as exc:
+            raise InputError(field, text, f"an arithmetic expression ({exc.msg})") from None
+        _check(tree, names, field, text)
+        self.code = compile(tree, field, "eval")
+
+    def __call__(self, points: np.ndarray, t: float | None = None) -> np.ndarray:
+        """(n,) values at ``points`` (n, dim) [m] (and time ``t`` [s]); InputError if any is
+        not finite."""
+        dim = points.shape[1]
+        env = {**FUNCTIONS, **CONSTANTS, "__builtins__": {}}
+        for a, name in enumerate(("x", "y", "z")):
+            env[name] = points[:, a] if a < dim else np.zeros(points.shape[0])
+        if self.timed:
+            env["t"] = float(t)
+        with np.errstate(all="ignore"):
+            out = np.broadcast_to(np.asarray(eval(self.code, env), float),
+                                  (points.shape[0],)).copy()  # fmt: skip
+        if not np.all(np.isfinite(out)):
+            bad = int(np.flatnonzero(~np.isfinite(out))[0])
+            when = f", t = {t:g} s" if self.timed else ""
+            raise InputError(self.field, self.text,
+                             f"finite values (not at {points[bad].tolist()} m{when})")  # fmt: skip
+        return out
+
+
+def evaluate(text: str, points: np.ndarray, field: str, t: float | None = None) -> np.ndarray:
+    """The expression ``text`` at ``points`` (n, dim) [m] (and, if given, the time ``t`` [s]):
+    (n,) values. InputError naming ``field`` if it is not such an expression or gives
+    non-finite values."""
+    return Expression(text, field, t is not None)(points, t)
 
 
 def read_field_csv(path: pathlib.Path, dim: int, components: int, field: str) -> tuple:

@@ -4,7 +4,9 @@ A fluid case file says ``physics = "fluid"`` in its ``[simulation]`` table. Tabl
 see ``src/lagfsi/validation/cases/hydrostatic.toml``, ``dambreak.toml``, ``poiseuille.toml``
 and the generated reference ``docs/case-files.md``): ``[simulation]``, ``[liquid]``
 (:class:`~lagfsi.fluid.Fluid`), ``[fluid]`` (:class:`~lagfsi.fluid.FluidOptions`),
-``[[fluid_bodies]]``, ``[[walls]]``, ``[tank]``, ``[periodic]``, ``[output]``.
+``[[fluid_bodies]]``, ``[[walls]]``, ``[tank]``, ``[periodic]``, ``[[inflow]]``,
+``[[outflow]]`` (open boundaries, :mod:`lagfsi.fluid.open_boundary`; see
+``poiseuille_open.toml``), ``[output]``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import numpy as np
 from ..core import NON_NEGATIVE, POSITIVE, Options, Range, option
 from ..errors import InputError
 from ..fluid import Fluid, FluidBuilder, FluidModel, FluidOptions, FluidSimulation
-from .fields import evaluate, interpolate, read_field_csv
+from .fields import Expression, evaluate, interpolate, read_field_csv
 from .schema import (
     Case,
     OutputSpec,
@@ -133,6 +135,42 @@ class PeriodicSpec(Options):
 
 
 @dataclass(frozen=True, kw_only=True)
+class InflowSpec(Options):
+    """An ``[[inflow]]`` table: a buffer where the flow enters at a prescribed velocity."""
+
+    name: str = option(doc="the inflow's name (in the series and frames)")
+    lower: Vec = option(doc="the buffer box's lower corner", unit="m")
+    upper: Vec = option(
+        doc="its upper corner; the box is a whole number of dx deep along direction, at least "
+        "2h + skin h / 2", unit="m",
+    )  # fmt: skip
+    direction: str = option(doc="the flow's direction into the domain: '+x', '-x', '+y', ...")
+    velocity: Vec | None = option(None, "a uniform inflow velocity", unit="m/s")
+    velocity_field: list[str] | None = option(
+        None,
+        "the inflow velocity as one expression of x, y, z [m] and t [s] per component, e.g. "
+        "['1.2*y*(0.41-y)/0.41**2*minimum(t/2,1)', '0'] (lagfsi.case.fields)",
+        unit="m/s",
+    )
+
+    def check(self) -> None:
+        if (self.velocity is None) == (self.velocity_field is None):
+            raise InputError(f"{self.table}.velocity", self.velocity,
+                             "exactly one of velocity and velocity_field")  # fmt: skip
+
+
+@dataclass(frozen=True, kw_only=True)
+class OutflowSpec(Options):
+    """An ``[[outflow]]`` table: a buffer where the flow leaves at a prescribed pressure."""
+
+    name: str = option(doc="the outflow's name (in the series and frames)")
+    lower: Vec = option(doc="the buffer box's lower corner", unit="m")
+    upper: Vec = option(doc="its upper corner (depth as an inflow's)", unit="m")
+    direction: str = option(doc="the flow's direction out of the domain: '+x', '-x', ...")
+    pressure: float = option(0.0, "the gauge pressure the flow leaves at", unit="Pa")
+
+
+@dataclass(frozen=True, kw_only=True)
 class FluidOutputSpec(OutputSpec):
     """The ``[output]`` table of a fluid case."""
 
@@ -149,6 +187,8 @@ class FluidTables(Options):
     fluid: FluidOptions = option(factory=FluidOptions, doc="the WCSPH method")
     walls: list[WallSpec] = option(factory=list, doc="[[walls]] tables")
     tank: TankSpec | None = option(None, "walls around a box")
+    inflow: list[InflowSpec] = option(factory=list, doc="[[inflow]] tables: open boundaries")
+    outflow: list[OutflowSpec] = option(factory=list, doc="[[outflow]] tables: open boundaries")
 
     def check(self) -> None:
         if not self.fluid_bodies:
@@ -220,6 +260,20 @@ class FluidCase(Case):
                     "case.tank.upper", t.upper, f"above lower = {t.lower} on every axis"
                 )
             b.add_tank(lo, hi, layers=t.layers, top=t.top)
+        for k, o in enumerate(spec.inflow):
+            field = f"case.inflow[{k}]"
+            lo = vector(f"{field}.lower", o.lower, dim, "numbers")
+            hi = vector(f"{field}.upper", o.upper, dim, "numbers")
+            if o.velocity is not None:
+                velocity = list(vector(f"{field}.velocity", o.velocity, dim, "numbers"))
+            else:
+                velocity = _inflow_field(o.velocity_field, f"{field}.velocity_field", dim)
+            b.add_inflow(o.name, lo, hi, o.direction, velocity)
+        for k, o in enumerate(spec.outflow):
+            field = f"case.outflow[{k}]"
+            lo = vector(f"{field}.lower", o.lower, dim, "numbers")
+            hi = vector(f"{field}.upper", o.upper, dim, "numbers")
+            b.add_outflow(o.name, lo, hi, o.direction, o.pressure)
         return b
 
     def _velocity_field(self, body: FluidBodySpec, field: str, dim: int):
@@ -246,6 +300,14 @@ class FluidCase(Case):
     def simulation(self, log: Callable[[str], None] | None = None) -> FluidSimulation:
         """The model and its FluidSimulation with the case's time step."""
         return FluidSimulation(self.build(), dt=self.spec.simulation.dt, log=log)
+
+
+def _inflow_field(exprs: list[str], field: str, dim: int):
+    """An inflow's velocity(points, t) from its expressions of x, y, z and t."""
+    if len(exprs) != dim:
+        raise InputError(field, exprs, f"{dim} expressions, one per axis")
+    parts = [Expression(e, f"{field}[{a}]", timed=True) for a, e in enumerate(exprs)]
+    return lambda X, t: np.stack([e(X, t) for e in parts], 1)
 
 
 def _fluid_shape(shape, field: str, dim: int, dx: float):

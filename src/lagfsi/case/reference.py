@@ -111,6 +111,8 @@ def reference() -> str:
     out.append(_section("[[walls]]", fluid.WallSpec))
     out.append(_section("[tank]", fluid.TankSpec))
     out.append(_section("[periodic]", fluid.PeriodicSpec))
+    out.append(_section("[[inflow]]", fluid.InflowSpec))
+    out.append(_section("[[outflow]]", fluid.OutflowSpec))
     out.append(_section("[output]", fluid.FluidOutputSpec))
     out.append('## Coupled cases (`physics = "fsi"`)\n\nA coupled case holds the solid tables '
                "`[solid]`, `[materials.NAME]`, `[[bodies]]`, `[[regions]]`, `[[conditions]]` and "

@@ -6,8 +6,10 @@ the static :class:`FluidModel` and the changing :class:`FluidState`, made by
 (:class:`FluidSimulation`).
 """
 
+from .builder import FluidBuilder
 from .liquid import WATER, Fluid
-from .model import FluidBuilder, FluidModel, FluidState
+from .model import FluidModel, FluidState
+from .open_boundary import OpenBoundary, classify, hold, impose
 from .options import FluidOptions
 from .packing import gradient_moment, pack_fluid_points
 from .shifting import SURFACE_LAMBDA, shift_particles
@@ -24,12 +26,12 @@ from .step import (
     predict,
     time_step_limits,
 )
-from .walls import find_leaks
+from .walls import find_leaks, guard_reaction, wall_forces, wall_reaction
 
 __all__ = [
     "WATER", "Fluid", "FluidBuilder", "FluidModel", "FluidState", "FluidOptions",
     "gradient_moment", "pack_fluid_points", "SURFACE_LAMBDA", "shift_particles", "FluidSimulation", "ETA2_ARTIFICIAL",
     "ETA2_LAMINAR", "VerletList", "check_leaks", "correct", "fluid_rates",
     "fluid_state_problem", "fluid_step", "kick_drift", "predict", "time_step_limits",
-    "find_leaks",
+    "find_leaks", "guard_reaction", "wall_forces", "wall_reaction", "OpenBoundary", "classify", "hold", "impose",
 ]  # fmt: skip

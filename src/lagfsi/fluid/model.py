@@ -1,28 +1,29 @@
-"""The fluid's model (static data), its state (what changes each step) and the builder.
+"""The fluid's model (static data) and its state (what changes each step).
 
 A :class:`FluidModel` holds what does not change (masses, h, kernel, EOS, wall particles and
-their shapes, gravity, the periodic box); a :class:`FluidState` what does (positions,
-velocities, densities, pressures, rates). :class:`FluidBuilder` makes the model from
-:mod:`lagfsi.core.geometry` shapes. Running them is :mod:`lagfsi.fluid.simulation`.
+their shapes, gravity, the periodic box, the open boundaries); a :class:`FluidState` what does
+(positions, velocities, densities, pressures, rates). :class:`lagfsi.fluid.builder.FluidBuilder`
+makes the model from :mod:`lagfsi.core.geometry` shapes. Running them is
+:mod:`lagfsi.fluid.simulation`.
 
 Particle order: fluid particles first (rows 0..n_fluid-1, re-sorted by cell at every
-neighbour-list rebuild; ``state.ids`` keeps each one's original number), then the wall
-particles (never moved, never re-sorted). SI units; 2-D models are per metre of depth.
+neighbour-list rebuild; ``state.ids`` keeps each one's number, the builder's order and then
+particles created by an inflow), then the wall particles (never moved, never re-sorted). With
+open boundaries the state's fluid count changes (rows created and deleted at rebuilds);
+``model.n_fluid`` is the count at the start. SI units; 2-D models are per metre of depth.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from ..core import Box, fill, neighbor_csr, neighbor_csr_periodic
-from ..errors import InputError, check_positive
+from ..errors import InputError
 from .liquid import Fluid
+from .open_boundary import OpenBoundary, Zones
 from .options import FluidOptions
-from .walls import find_leaks
 
 Array = np.ndarray
 
@@ -53,7 +54,22 @@ class FluidModel:
     rho_init: Array  # (n_fluid,) [kg/m^3]
     lj_D: float  # eq. 7 strength D [m^2/s^2]
     lj_r0: float  # eq. 7 range r0 [m]
-    n_solid_wall: int = 0  # wall rows, last, that are an FSI solid's particles (not guarded)
+    n_solid_wall: int = 0  # wall rows, last, that are an FSI solid's particles
+    guard_solid: bool = False  # the wall guard acts on those too (CouplingOptions.guard_solid)
+    #: inflow and outflow buffers (lagfsi.fluid.open_boundary); n_fluid then counts the rows at
+    #: the start, the state's own count changes as particles enter and leave
+    open_boundaries: list[OpenBoundary] = field(default_factory=list)
+    zone_init: Array | None = None  # (n_fluid,) int8: 0 domain, k + 1 buffer of boundary k
+
+    @cached_property
+    def zones(self) -> Zones:
+        """The open boundaries as the kernels take them."""
+        return Zones(self.open_boundaries, self.dx)
+
+    @property
+    def particle_mass(self) -> float:
+        """A lattice particle's mass at the reference density, rho0 dx^dim [kg]."""
+        return self.fluid.rho0 * self.dx**self.dim
 
     @property
     def n_wall(self) -> int:
@@ -80,7 +96,9 @@ class FluidModel:
             f" h = {self.h:g} m ({o.kernel}), rho0 = {f.rho0:g} kg/m^3, c0 = {f.c0:.4g} m/s "
             f"({f.eos} EOS, K = {f.K:.4g} Pa), density by {o.density}, delta = {o.delta:g} "
             f"({o.diffusion}), viscosity {o.viscosity} (alpha = {o.alpha:g}, nu = {f.nu:g}), "
-            f"walls {o.wall}/{o.wall_viscosity}" + (f", periodic along axes {per}" if per else "")
+            f"walls {o.wall}/{o.wall_viscosity}"
+            + (f", periodic along axes {per}" if per else "")
+            + "".join(f", {b.describe()}" for b in self.open_boundaries)
         )
 
 
@@ -110,6 +128,21 @@ class FluidState:
     #: shift direction [1/m] and (n_fluid,) its free-surface indicator lambda
     work_shift: Array = field(default_factory=lambda: np.zeros((0, 0)))
     work_lam: Array = field(default_factory=lambda: np.zeros(0))
+    #: open boundaries (lagfsi.fluid.open_boundary): (n_fluid,) int8 each row's zone (0 the
+    #: domain, k + 1 boundary k's buffer, -1 leaving) and the buffer particle it owes (k + 1,
+    #: else 0); (n_boundaries,) the net mass that entered the domain through each [kg]
+    zone: Array = field(default_factory=lambda: np.zeros(0, np.int8))
+    spawn: Array = field(default_factory=lambda: np.zeros(0, np.int8))
+    open_mass: Array = field(default_factory=lambda: np.zeros(0))
+    next_id: int = 0  # the id the next particle created gets
+
+    def __post_init__(self) -> None:
+        nf = self.ids.shape[0]
+        if self.zone.shape != (nf,):  # a state made by hand: every row in the domain
+            self.zone = np.zeros(nf, np.int8)
+        if self.spawn.shape != (nf,):
+            self.spawn = np.zeros(nf, np.int8)
+        self.next_id = max(self.next_id, nf)
 
     @classmethod
     def initial(cls, model: FluidModel) -> FluidState:
@@ -128,6 +161,10 @@ class FluidState:
             wall_acc=model.wall_a.copy(),
             mass=model.mass.copy(),
             ids=np.arange(nf, dtype=np.int32),  # each row's particle number
+            zone=(np.zeros(nf, np.int8) if model.zone_init is None else model.zone_init.copy()),
+            spawn=np.zeros(nf, np.int8),
+            open_mass=np.zeros(len(model.open_boundaries)),
+            next_id=nf,
             **cls.work_arrays(nf, nf + nw, dim),
         )
 
@@ -192,7 +229,12 @@ class FluidState:
         return FluidState(**self._kept(), **self.work_arrays(nf, n, dim))
 
     #: The scalars a checkpoint keeps, with their types.
-    SCALARS = {"t": float, "step": int, "dt": float}
+    SCALARS = {"t": float, "step": int, "dt": float, "next_id": int}
+    #: The arrays with a row per fluid particle, and those with one per particle (fluid, then
+    #: walls): with open boundaries a checkpoint's fluid count may differ from the start's.
+    FLUID_ROWS = ("a", "drho", "grad_rho", "ids", "work_v", "work_rho", "work_shift",
+                  "work_lam", "zone", "spawn")  # fmt: skip
+    ALL_ROWS = ("x", "v", "rho", "p", "mass", "work_vol", "work_prho2")
 
     def checkpoint(self, prefix: str = "") -> dict[str, Array]:
         """Every array (``prefix + "state." + name``) and scalar (``prefix + "scalar." +
@@ -205,16 +247,23 @@ class FluidState:
         """The state :meth:`checkpoint` wrote into ``data``, checked against this one (same
         shapes, dtypes and wall positions: the same case); InputError naming ``restart``."""
         arrays = {}
+        ids = data.get(f"{prefix}state.ids")
+        nf = self.n_fluid if ids is None else ids.shape[0]
         for name, current in vars(self).items():
             if not isinstance(current, np.ndarray):
                 continue
             value = data.get(f"{prefix}state.{name}")
-            if value is None or value.shape != current.shape or value.dtype != current.dtype:
+            shape = current.shape
+            if name in self.FLUID_ROWS and shape[:1] == (self.n_fluid,):
+                shape = (nf,) + shape[1:]
+            elif name in self.ALL_ROWS:
+                shape = (shape[0] - self.n_fluid + nf,) + shape[1:]
+            if value is None or value.shape != shape or value.dtype != current.dtype:
                 got = None if value is None else (value.shape, str(value.dtype))
                 raise InputError(
                     "restart",
                     path,
-                    f"a checkpoint of this case (state.{name}: {(current.shape, str(current.dtype))}"
+                    f"a checkpoint of this case (state.{name}: {(shape, str(current.dtype))}"
                     f", the checkpoint has {got})",
                 )
             arrays[name] = np.ascontiguousarray(value)
@@ -231,266 +280,43 @@ class FluidState:
         for name in ("x", "v", "rho", "p", "mass"):
             arr = getattr(self, name)
             arr[:nf] = arr[:nf][order]
-        for name in ("a", "drho", "ids"):  # grad_rho is scratch: every evaluation rewrites it
+        for name in ("a", "drho", "ids", "zone", "spawn"):  # grad_rho is scratch
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
 
+    def resize_fluid(self, keep: Array, new: dict[str, Array]) -> None:
+        """Keep the fluid rows ``keep`` (indices, in order) and append new fluid rows before
+        the walls: ``new`` holds their x, v, rho, mass and zone (n_new rows; rates zero, ids
+        from ``next_id``). The work arrays are reallocated (every step rewrites them)."""
+        nf, dim = self.n_fluid, self.x.shape[1]
+        n_new = new["x"].shape[0]
+        for name in ("x", "v", "rho", "mass"):
+            arr = getattr(self, name)
+            setattr(self, name, np.ascontiguousarray(
+                np.concatenate([arr[:nf][keep], new[name], arr[nf:]])))  # fmt: skip
+        self.p = np.concatenate([self.p[:nf][keep], np.zeros(n_new), self.p[nf:]])
+        self.a = np.concatenate([self.a[keep], np.zeros((n_new, dim))])
+        self.drho = np.concatenate([self.drho[keep], np.zeros(n_new)])
+        ids = np.arange(self.next_id, self.next_id + n_new, dtype=self.ids.dtype)
+        self.next_id += n_new
+        self.ids = np.concatenate([self.ids[keep], ids])
+        self.zone = np.concatenate([self.zone[keep], new["zone"]]).astype(np.int8)
+        self.spawn = np.concatenate([self.spawn[keep], np.zeros(n_new, np.int8)])
+        nf = self.ids.shape[0]
+        for name, value in self.work_arrays(nf, self.x.shape[0], dim).items():
+            setattr(self, name, value)
+        if self.work_shift.size:
+            self.work_shift, self.work_lam = np.zeros((nf, dim)), np.zeros(nf)
+
     def fluid_fields(self) -> dict[str, Array]:
-        """Per fluid particle, in the original (builder) order: x, v [m, m/s], rho, p."""
+        """Per fluid particle, by id (the builder's order, then particles created later):
+        x, v [m, m/s], rho, p, id, zone (0 the domain, k + 1 open boundary k's buffer)."""
         nf = self.n_fluid
-        inv = np.empty(nf, np.int64)
-        inv[self.ids] = np.arange(nf)
+        inv = np.argsort(self.ids, kind="stable")
         return {
             "x": self.x[:nf][inv].copy(),
             "v": self.v[:nf][inv].copy(),
             "rho": self.rho[:nf][inv].copy(),
             "p": self.p[:nf][inv].copy(),
+            "id": self.ids[inv].copy(),
+            "zone": self.zone[inv].copy(),
         }
-
-
-class FluidBuilder:
-    """Collects fluid bodies, walls, gravity and periodicity; :meth:`build` makes the model.
-
-    ``dim`` 2 or 3, ``dx`` the particle spacing [m], ``fluid`` the liquid, ``gravity`` the
-    body-force acceleration (dim,) [m/s^2] (default none).
-    """
-
-    def __init__(self, dim: int, dx: float, fluid: Fluid, gravity=None) -> None:
-        if dim not in (2, 3):
-            raise InputError("dim", dim, "2 or 3")
-        if not isinstance(fluid, Fluid):
-            raise InputError("fluid", fluid, "a lagfsi Fluid")
-        self.dim = dim
-        self.dx = check_positive("dx", dx)
-        self.fluid = fluid
-        g = np.zeros(dim) if gravity is None else np.asarray(gravity, float)
-        if g.shape != (dim,) or not np.all(np.isfinite(g)):
-            raise InputError("gravity", gravity, f"{dim} finite numbers (m/s^2)")
-        self.gravity = g
-        self.fluid_parts: list[tuple[Array, Array, Array]] = []
-        self.walls: list[tuple[str, object, Array | None]] = []
-        self.tanks: list[tuple[Array, Array, int | None, bool]] = []
-        self.lower = np.zeros(dim)
-        self.period = np.zeros(dim)
-
-    def add_fluid(
-        self,
-        shape,
-        velocity=None,
-        pressure: Callable | None = None,
-        mass_at: str = "reference",
-    ) -> FluidBuilder:
-        """Fill ``shape`` with fluid, one particle per lattice cell of side dx (see
-        :meth:`add_fluid_points` for the other arguments)."""
-        pts = fill(shape, self.dx)
-        if pts.shape[1] != self.dim:
-            raise InputError("fluid.shape", shape, f"a {self.dim}-D shape")
-        return self.add_fluid_points(pts, None, velocity, pressure, mass_at)
-
-    def add_fluid_points(
-        self,
-        points: Array,
-        volume: Array | None = None,
-        velocity=None,
-        pressure: Callable | None = None,
-        mass_at: str = "reference",
-    ) -> FluidBuilder:
-        """Fluid particles at ``points`` (n, dim) [m], about dx apart, each with its cell's
-        ``volume`` (n,) [m^dim] (default dx^dim; e.g. the cells of a body-fitted, polar
-        arrangement), at ``velocity`` [m/s]: (dim,) for all, or a function of the points
-        ``velocity(points (n, dim)) -> (n, dim)`` for a field (default rest).
-
-        ``pressure(points (n, dim)) -> (n,)`` [Pa], optional: the initial pressure above the
-        background; the density follows from the inverse EOS (e.g. hydrostatic start).
-        ``mass_at``: "reference" (default), each particle's mass is rho0 dx^dim (its cell holds
-        water at the reference density; a column's weight is then rho0 g H exactly); or
-        "initial", rho_init dx^dim (the cell is full of water at its initial pressure: a
-        vessel filled at a gauge pressure p0 holds rho(p0) times its volume).
-        """
-        if mass_at not in ("reference", "initial"):
-            raise InputError("fluid.mass_at", mass_at, '"reference" or "initial"')
-        pts = np.asarray(points, float)
-        if pts.ndim != 2 or pts.shape[1] != self.dim or not np.all(np.isfinite(pts)):
-            raise InputError("fluid.points", pts.shape, f"finite points of shape (n, {self.dim})")
-        cell = self.dx**self.dim
-        vol = np.full(pts.shape[0], cell) if volume is None else np.asarray(volume, float)
-        if vol.shape != (pts.shape[0],) or np.any(~(vol > 0.5 * cell)) or np.any(vol > 2 * cell):
-            raise InputError(
-                "fluid.volume", vol.shape, f"{pts.shape[0]} volumes within a factor 2 of dx^dim"
-            )
-        if callable(velocity):
-            vel = np.asarray(velocity(pts), float)
-            if vel.shape != pts.shape or not np.all(np.isfinite(vel)):
-                raise InputError("fluid.velocity", "callable",
-                                 f"finite velocities of shape ({pts.shape[0]}, {self.dim}) in m/s")  # fmt: skip
-        else:
-            vel = np.zeros(self.dim) if velocity is None else np.asarray(velocity, float)
-            if vel.shape != (self.dim,) or not np.all(np.isfinite(vel)):
-                raise InputError("fluid.velocity", velocity, f"{self.dim} finite numbers (m/s)")
-            vel = np.tile(vel, (pts.shape[0], 1))
-        if pressure is None:
-            rho = np.full(pts.shape[0], self.fluid.rho0)
-        else:
-            p = np.asarray(pressure(pts), float)
-            if p.shape != (pts.shape[0],) or not np.all(np.isfinite(p)):
-                raise InputError("fluid.pressure", "callable", "finite pressures, shape (n,)")
-            rho = self.fluid.density(p + self.fluid.p_background)
-            if np.any(~(rho > 0)):
-                raise InputError("fluid.pressure", float(p.min()), "pressures above -K")
-        ref = np.full(pts.shape[0], self.fluid.rho0) if mass_at == "reference" else rho
-        mass = ref * vol
-        self.fluid_parts.append((pts, vel, rho, mass))
-        return self
-
-    def add_wall(self, name: str, shape, velocity=None) -> FluidBuilder:
-        """Fixed wall particles filling ``shape`` (as thick as the kernel support, 2h, or more);
-        ``velocity`` (dim,) [m/s] the wall's own (tangential) velocity, default 0."""
-        if any(w[0] == name for w in self.walls):
-            raise InputError("wall.name", name, "a name not used by another wall")
-        vel = None if velocity is None else np.asarray(velocity, float)
-        if vel is not None and (vel.shape != (self.dim,) or not np.all(np.isfinite(vel))):
-            raise InputError(f"wall[{name}].velocity", velocity, f"{self.dim} finite numbers")
-        self.walls.append((name, shape, vel))
-        return self
-
-    def add_tank(self, lower, upper, layers: int | None = None, top: bool = False) -> FluidBuilder:
-        """Walls around the box [lower, upper] [m] (its inner faces): a floor, side walls as high
-        as the box, and a lid if ``top``; ``layers`` deep (default ceil(2 h / dx), the support).
-        Periodic axes get no side walls."""
-        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
-        Box(tuple(lo), tuple(hi))  # validates
-        if lo.size != self.dim:
-            raise InputError("tank.lower", lower, f"{self.dim} coordinates [m]")
-        self.tanks.append((lo, hi, layers, top))
-        return self
-
-    def set_periodic(self, axis: int, lower: float, upper: float) -> FluidBuilder:
-        """Make ``axis`` periodic with period upper - lower [m]."""
-        if axis not in range(self.dim):
-            raise InputError("periodic.axis", axis, f"an axis in 0..{self.dim - 1}")
-        if not (np.isfinite(lower) and np.isfinite(upper) and upper > lower):
-            raise InputError("periodic.upper", upper, f"finite and greater than lower={lower}")
-        self.lower[axis] = lower
-        self.period[axis] = upper - lower
-        return self
-
-    def tank_walls(self, layers_default: int) -> list[tuple[str, Box, None]]:
-        """The walls (name, Box, None) of the added tanks, ``layers_default`` particle layers
-        thick where a tank gives no ``layers``."""
-        out = []
-        for k, (lo, hi, layers, top) in enumerate(self.tanks):
-            n = layers_default if layers is None else int(layers)
-            if n < 1:
-                raise InputError("tank.layers", layers, "an integer >= 1")
-            t = n * self.dx
-            tag = f"tank{k}." if len(self.tanks) > 1 else ""
-            up = self.dim - 1  # the vertical axis (gravity's)
-            open_ = [a for a in range(self.dim) if self.period[a] == 0 and a != up]
-            ext_lo = np.array([lo[a] - (t if a in open_ else 0) for a in range(self.dim)])
-            ext_hi = np.array([hi[a] + (t if a in open_ else 0) for a in range(self.dim)])
-            floor_hi = ext_hi.copy()
-            floor_hi[up] = lo[up]
-            floor_lo = ext_lo.copy()
-            floor_lo[up] = lo[up] - t
-            out.append((f"{tag}bottom", Box(tuple(floor_lo), tuple(floor_hi)), None))
-            if top:
-                lid_lo, lid_hi = ext_lo.copy(), ext_hi.copy()
-                lid_lo[up], lid_hi[up] = hi[up], hi[up] + t
-                out.append((f"{tag}top", Box(tuple(lid_lo), tuple(lid_hi)), None))
-            names = ("x", "y", "z")
-            for a in open_:
-                for side in ("min", "max"):
-                    wlo, whi = ext_lo.copy(), ext_hi.copy()
-                    wlo[up], whi[up] = lo[up], hi[up]
-                    if side == "min":
-                        whi[a] = lo[a]
-                    else:
-                        wlo[a] = hi[a]
-                    # in 3-D the second side pair stops at the first pair's walls
-                    for b in open_:
-                        if b < a:
-                            wlo[b], whi[b] = lo[b], hi[b]
-                    out.append((f"{tag}{names[a]}{side}", Box(tuple(wlo), tuple(whi)), None))
-        return out
-
-    def build(self, options: FluidOptions | None = None) -> FluidModel:
-        opts = options or FluidOptions()
-        if not self.fluid_parts:
-            raise InputError("fluid", [], "at least one add_fluid")
-        h = opts.h_dx * self.dx
-        walls = list(self.walls) + self.tank_walls(int(math.ceil(2.0 * opts.h_dx - 1e-9)))
-        xf = np.concatenate([f[0] for f in self.fluid_parts])
-        vf = np.concatenate([f[1] for f in self.fluid_parts])
-        rf = np.concatenate([f[2] for f in self.fluid_parts])
-        wx, wv, wof = [], [], []
-        for k, (name, shape, vel) in enumerate(walls):
-            pts = fill(shape, self.dx)
-            if pts.shape[1] != self.dim:
-                raise InputError(f"wall[{name}].shape", shape, f"a {self.dim}-D shape")
-            wx.append(pts)
-            wv.append(np.zeros_like(pts) if vel is None else np.tile(vel, (pts.shape[0], 1)))
-            wof.append(np.full(pts.shape[0], k, np.int32))
-        wall_x = np.concatenate(wx) if wx else np.zeros((0, self.dim))
-        wall_v = np.concatenate(wv) if wv else np.zeros((0, self.dim))
-        wall_of = np.concatenate(wof) if wof else np.zeros(0, np.int32)
-        per = self.period > 0
-        if np.any(per):
-            xf[:, per] = self.lower[per] + np.mod(xf[:, per] - self.lower[per], self.period[per])
-            wall_x[:, per] = self.lower[per] + np.mod(
-                wall_x[:, per] - self.lower[per], self.period[per]
-            )
-        self._check_overlap(np.concatenate([xf, wall_x]), xf.shape[0], [w[0] for w in walls])
-        idx, which = find_leaks(xf, [w[1] for w in walls])
-        if idx.size:
-            raise InputError(
-                "fluid",
-                f"particle {int(idx[0])} at {xf[idx[0]].tolist()}",
-                f"fluid outside the walls (it is inside wall {walls[which[0]][0]!r})",
-            )
-        nf = xf.shape[0]
-        m_particle = self.fluid.rho0 * self.dx**self.dim
-        c0 = self.fluid.c0
-        return FluidModel(
-            dim=self.dim,
-            dx=self.dx,
-            h=h,
-            fluid=self.fluid,
-            options=opts,
-            n_fluid=nf,
-            mass=np.concatenate(
-                [
-                    np.concatenate([f[3] for f in self.fluid_parts]),
-                    np.full(wall_x.shape[0], m_particle),
-                ]
-            ),
-            wall_x=np.ascontiguousarray(wall_x),
-            wall_v=np.ascontiguousarray(wall_v),
-            wall_a=np.zeros_like(wall_x),
-            wall_names=[w[0] for w in walls],
-            wall_shapes=[w[1] for w in walls],
-            wall_of=wall_of,
-            wall_volume=np.full(wall_x.shape[0], self.dx**self.dim),
-            gravity=self.gravity.copy(),
-            lower=self.lower.copy(),
-            period=self.period.copy(),
-            x_init=np.ascontiguousarray(xf),
-            v_init=np.ascontiguousarray(vf),
-            rho_init=rf,
-            lj_D=opts.lj_strength if opts.lj_strength is not None else c0 * c0,
-            lj_r0=opts.lj_r0 * self.dx,
-        )
-
-    def _check_overlap(self, x: Array, nf: int, wall_names: list[str]) -> None:
-        r = 0.5 * self.dx
-        if np.any(self.period > 0):
-            off, idx = neighbor_csr_periodic(x, r, self.lower, self.period)
-        else:
-            off, idx = neighbor_csr(x, r, cell=self.dx)  # a finer grid would be mostly empty
-        if idx.size:
-            i = int(np.repeat(np.arange(x.shape[0]), np.diff(off))[0])
-            j = int(idx[0])
-            what = "fluid" if i < nf else "wall"
-            raise InputError(
-                "particles",
-                f"{what} particle at {x[i].tolist()} and another at {x[j].tolist()}",
-                "fluid and walls that do not overlap (closer than dx/2)",
-            )

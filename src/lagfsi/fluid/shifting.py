@@ -107,9 +107,11 @@ def shift_particles(model, state, dt: float) -> None:
     """Shift the fluid rows of ``state`` after a step of ``dt`` [s] by C h U_max dt times the
     direction the step's rates pass left in ``state.work_shift`` (module docstring); the
     positions are those of that pass (the corrector changes only v and rho)."""
-    nf = model.n_fluid
+    nf = state.n_fluid
     if nf == 0:
         return
+    if model.open_boundaries:  # buffer rows move with their imposed velocity only
+        state.work_shift[state.zone != 0] = 0.0
     v = state.v[:nf]
     u_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v))))
     scale = model.options.shift * model.h * u_max * dt

@@ -13,6 +13,7 @@ import numpy as np
 from ..core import Stepper
 from ..errors import InputError, SimulationError
 from .model import FluidModel, FluidState
+from .open_boundary import hold, impose, kernel_fit
 from .step import (
     VerletList,
     _extremes,
@@ -22,6 +23,7 @@ from .step import (
     fluid_step,
     time_step_limits,
 )
+from .walls import wall_forces
 
 Array = np.ndarray
 
@@ -58,7 +60,11 @@ class FluidSimulation(Stepper):
             self.nlist.update(self.state, force=True)
         except SimulationError as exc:
             raise InputError("fluid", "initial state", f"no fluid inside walls ({exc})") from exc
+        if model.open_boundaries:
+            impose(model, self.state)
         fluid_rates(model, self.state, self.nlist)
+        if model.open_boundaries:
+            hold(self.state)
         lim = time_step_limits(model, self.state)
         self.dt0 = lim["dt"]
         if dt is not None:
@@ -98,7 +104,7 @@ class FluidSimulation(Stepper):
             return self.dt0
         dt = time_step_limits(self.model, self.state)["dt"]
         if dt < self.MIN_DT_RATIO * self.dt0:
-            _, a2, ia, _ = _extremes(self.state.v, self.state.a, self.state.rho, self.model.n_fluid)
+            _, a2, ia, _ = _extremes(self.state.v, self.state.a, self.state.rho, self.state.n_fluid)
             self.fail(
                 f"the time step collapsed to {dt:.3g} s (from {self.dt0:.3g} s) at t = "
                 f"{self.state.t:.6g} s: particle {int(self.state.ids[ia])} at "
@@ -166,13 +172,13 @@ class FluidSimulation(Stepper):
         if missing:
             raise InputError("restart", path, f"a complete fluid checkpoint (missing {missing})")
         new = st.from_checkpoint(data, "", path)
-        nf = self.model.n_fluid
+        nf = new.n_fluid
         # the wall rows never move: a checkpoint of another geometry shows here
-        if not np.array_equal(new.x[nf:], st.x[nf:]):
+        if not np.array_equal(new.x[nf:], st.x[st.n_fluid :]):
             raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
         off, ind = data["nlist.offsets"], data["nlist.indices"]
-        bad = off.shape != (st.x.shape[0] + 1,) or data["nlist.x_built"].shape != st.x[:nf].shape
-        if bad or (ind.size and int(ind.max()) >= st.x.shape[0]):
+        bad = off.shape != (new.x.shape[0] + 1,) or data["nlist.x_built"].shape != new.x[:nf].shape
+        if bad or (ind.size and int(ind.max()) >= new.x.shape[0]):
             raise InputError("restart", path, "a checkpoint of this case (neighbour list)")
         nl = self.nlist
         nl.offsets, nl.indices = np.ascontiguousarray(off), np.ascontiguousarray(ind)
@@ -184,18 +190,51 @@ class FluidSimulation(Stepper):
         self._good = new.snapshot()
 
     # -- results ----------------------------------------------------------------------------
+    def _domain(self) -> Array:
+        """The fluid rows in the domain (not in an open boundary's buffer)."""
+        st = self.state
+        return np.flatnonzero(st.zone == 0) if self.model.open_boundaries else np.arange(st.n_fluid)
+
     def kinetic_energy(self) -> float:
-        """Total kinetic energy of the fluid [J] (per metre of depth in 2-D)."""
-        nf = self.model.n_fluid
-        v = self.state.v[:nf]
-        return float(0.5 * np.sum(self.state.mass[:nf] * np.einsum("ij,ij->i", v, v)))
+        """Kinetic energy of the fluid in the domain [J] (per metre of depth in 2-D)."""
+        rows = self._domain()
+        v = self.state.v[rows]
+        return float(0.5 * np.sum(self.state.mass[rows] * np.einsum("ij,ij->i", v, v)))
 
     def fluid_mass(self) -> float:
-        """Total fluid mass [kg] (per metre of depth in 2-D)."""
-        return float(np.sum(self.state.mass[: self.model.n_fluid]))
+        """Mass of the fluid in the domain [kg] (per metre of depth in 2-D); with open
+        boundaries it changes by what ``open_mass`` says entered."""
+        return float(np.sum(self.state.mass[self._domain()]))
+
+    def wall_forces(self) -> dict[str, Array]:
+        """Force [N] (per metre of depth in 2-D) the fluid exerts on each wall, (dim,) by wall
+        name, at the current state (:func:`~lagfsi.fluid.walls.wall_forces`)."""
+        return wall_forces(self.model, self.state, self.nlist)
+
+    def probe(self, points) -> dict[str, Array]:
+        """Pressure p (n,) [Pa] and velocity v (n, dim) [m/s] at ``points`` (n, dim) [m]: the
+        kernel-weighted (Shepard) averages over the fluid particles and the wall particles
+        (whose pressure is the one extrapolated onto them) within 2h; NaN where none is."""
+        m, st = self.model, self.state
+        pts = np.asarray(points, float)
+        if pts.ndim != 2 or pts.shape[1] != m.dim or not np.all(np.isfinite(pts)):
+            raise InputError("probe.points", pts.shape, f"finite points of shape (n, {m.dim})")
+        rows = np.concatenate([self._domain(), np.arange(st.n_fluid, st.x.shape[0])])
+        vals = np.concatenate([st.p[rows][:, None], st.v[rows]], axis=1)
+        out = np.full((pts.shape[0], 1 + m.dim), np.nan)
+        vols = st.mass[rows] / st.rho[rows]
+        kernel_fit(pts, pts, np.ascontiguousarray(st.x[rows]), vals, vols, m.h,
+                   m.options.kernel_kind, 0, out)  # fmt: skip
+        return {"p": out[:, 0], "v": out[:, 1:]}
+
+    def open_mass(self) -> dict[str, float]:
+        """Per open boundary, the net mass that has entered the domain through it [kg]."""
+        return {b.name: float(m) for b, m in zip(self.model.open_boundaries,
+                                                 self.state.open_mass, strict=True)}  # fmt: skip
 
     def fields(self) -> dict[str, Array]:
-        """Per fluid particle, in the builder's order: x, v, rho, p; and wall_p (n_wall,) [Pa]."""
+        """Per fluid particle, by id (:meth:`FluidState.fluid_fields`): x, v, rho, p, id, zone;
+        and wall_p (n_wall,) [Pa]."""
         out = self.state.fluid_fields()
-        out["wall_p"] = self.state.p[self.model.n_fluid :].copy()
+        out["wall_p"] = self.state.p[self.state.n_fluid :].copy()
         return out

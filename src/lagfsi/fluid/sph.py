@@ -272,16 +272,17 @@ def rates_kernel(
                     vc = vf * (1.0 + CLUMP_R * ratio2 * ratio2)  # shifting.CLUMP_N = 4
                     g0 += vc * d0
                     g1 += vc * d1
-                    g2 += vc * d2
                     c0s += vf * d0
                     c1s += vf * d1
-                    c2s += vf * d2
                     b00 -= vf * d0 * d0
                     b01 -= vf * d0 * d1
-                    b02 -= vf * d0 * d2
                     b11 -= vf * d1 * d1
-                    b12 -= vf * d1 * d2
-                    b22 -= vf * d2 * d2
+                    if dim == 3:  # in 2-D d2 = 0: the sums stay 0 (LLVM keeps x * 0.0)
+                        g2 += vc * d2
+                        c2s += vf * d2
+                        b02 -= vf * d0 * d2
+                        b12 -= vf * d1 * d2
+                        b22 -= vf * d2 * d2
                 u0 = vi0 - v[j, 0]
                 u1 = vi1 - v[j, 1]
                 u2 = (vi2 - v[j, 2]) if dim == 3 else 0.0

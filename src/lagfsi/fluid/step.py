@@ -21,6 +21,7 @@ from ..core import MAX_BLOCKS, max_move2, neighbor_csr, neighbor_csr_periodic
 from ..errors import SimulationError
 from .liquid import eos_fill, volumes
 from .model import FluidModel, FluidState
+from .open_boundary import classify, hold, impose, renew
 from .shifting import shift_particles
 from .sph import (
     ANTUONO,
@@ -67,15 +68,17 @@ class VerletList:
         if not force and not self.needs_rebuild(state):
             return False
         m = self.model
-        nf = m.n_fluid
         per = m.period > 0
         if np.any(per):
-            xf = state.x[:nf]
+            xf = state.x[: state.n_fluid]
             xf[:, per] = m.lower[per] + np.mod(xf[:, per] - m.lower[per], m.period[per])
         # free the old list first: with the re-sort's and the new list's arrays it would be the
         # run's memory peak (~150 B per particle); a failed build leaves no stale list behind
         self.offsets = self.indices = self.x_built = None
         check_leaks(m, state)
+        if m.open_boundaries:  # the rows that left go, the buffer particles owed come
+            renew(m, state)
+        nf = state.n_fluid
         state.permute_fluid(_cell_order(state.x[:nf], state.x, self.radius))
         if np.any(per):
             self.offsets, self.indices = neighbor_csr_periodic(
@@ -114,7 +117,7 @@ def check_leaks(model: FluidModel, state: FluidState) -> None:
     wall (see :func:`~lagfsi.fluid.walls.find_leaks`)."""
     if not model.wall_shapes:
         return
-    idx, which = find_leaks(state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
+    idx, which = find_leaks(state.x[: state.n_fluid], model.wall_shapes, 0.5 * model.dx)
     if idx.size:
         i = int(idx[0])
         raise SimulationError(
@@ -143,7 +146,7 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
     The neighbour list must be valid for state.x (``nlist.update``).
     """
     m, o, f = model, model.options, model.fluid
-    nf = m.n_fluid
+    nf = state.n_fluid
     off, ind = nlist.offsets, nlist.indices
     kind = o.kernel_kind
     rho0, K, gamma, p_b, eos_kind = f.eos_params
@@ -184,7 +187,7 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
     )  # fmt: skip
     if not m.walls_in_sph and m.n_wall:
         lj_wall_forces(nf, state.x, off, ind, m.period, m.lj_D, m.lj_r0, state.a)
-    fixed_end = m.n - m.n_solid_wall
+    fixed_end = state.x.shape[0] - (0 if m.guard_solid else m.n_solid_wall)
     if m.walls_in_sph and o.wall_guard and fixed_end > nf:
         r_guard = 0.5 * math.sqrt(dim) * m.dx
         wall_guard_forces(
@@ -230,7 +233,7 @@ def time_step_limits(model: FluidModel, state: FluidState) -> dict[str, float]:
     force 0.25 sqrt(h / |a|max); ``dt`` their minimum.
     """
     m, o, f = model, model.options, model.fluid
-    v2, a2, _, rmax = _extremes(state.v, state.a, state.rho, m.n_fluid)
+    v2, a2, _, rmax = _extremes(state.v, state.a, state.rho, state.n_fluid)
     c = f.sound_speed(max(rmax, f.rho0))
     acoustic = o.cfl * m.h / (c + math.sqrt(v2))
     viscous = 0.125 * m.h * m.h / f.nu if (o.laminar and f.nu > 0) else math.inf
@@ -272,7 +275,7 @@ def _correct(nf, v, rho, a, drho, dt, v_save, rho_save):
 def kick_drift(model: FluidModel, state: FluidState, dt: float) -> None:
     """The first half of a step of ``dt`` [s] on the fluid rows, with the last rates:
     v += dt/2 a, rho += dt/2 drho, then x += dt v; the clock moves to t + dt."""
-    _kick_drift(model.n_fluid, state.x, state.v, state.rho, state.a, state.drho, dt)
+    _kick_drift(state.n_fluid, state.x, state.v, state.rho, state.a, state.drho, dt)
     state.t += dt
     state.step += 1
     state.dt = dt
@@ -282,14 +285,14 @@ def predict(model: FluidModel, state: FluidState, dt: float) -> None:
     """Keep the half-step v, rho (in the state's work arrays) and predict their values at
     t + dt for the rate evaluation: v~ = v + dt/2 a, rho~ = rho + dt/2 drho."""
     _predict(
-        model.n_fluid, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho
+        state.n_fluid, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho
     )
 
 
 def correct(model: FluidModel, state: FluidState, dt: float) -> None:
     """The second half kick with the new rates, v = v_half + dt/2 a, rho = rho_half + dt/2
     drho, and the EOS pressure of the new density."""
-    nf = model.n_fluid
+    nf = state.n_fluid
     _correct(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho)
     rho0, K, gamma, p_b, eos_kind = model.fluid.eos_params
     eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, model.options.clamp_pressure)
@@ -302,11 +305,15 @@ def fluid_step(
 
     1. half kick  v += dt/2 a,  rho += dt/2 drho      (rates of the last evaluation)
     2. drift      x += dt v                            (fluid only; walls are fixed)
-    3. neighbours rebuilt if a particle moved skin/2 (wrap, re-sort, leak check)
-    4. predict    v~ = v + dt/2 a,  rho~ = rho + dt/2 drho   (values at t + dt)
-    5. rates      a, drho = fluid_rates(x^{n+1}, v~, rho~); a -= damping v~
-    6. half kick  v = v_half + dt/2 a,  rho = rho_half + dt/2 drho;  p = EOS(rho)
-    7. particle shifting, if on (lagfsi.fluid.shifting)
+    3. open boundaries: zones by position, the mass that crossed (lagfsi.fluid.open_boundary)
+    4. neighbours rebuilt if a particle moved skin/2 (wrap, open-boundary rows deleted and
+       created, re-sort, leak check)
+    5. open boundaries: the buffers' imposed values at t + dt
+    6. predict    v~ = v + dt/2 a,  rho~ = rho + dt/2 drho   (values at t + dt)
+    7. rates      a, drho = fluid_rates(x^{n+1}, v~, rho~); a -= damping v~; zero for the
+       buffer rows (their values are imposed)
+    8. half kick  v = v_half + dt/2 a,  rho = rho_half + dt/2 drho;  p = EOS(rho)
+    9. particle shifting, if on (lagfsi.fluid.shifting; not of buffer rows)
 
     The velocity is the modified velocity Verlet of Groot & Warren 1997 (J. Chem. Phys.
     107:4423) with lambda = 1, the density its trapezoidal analogue: one evaluation per step,
@@ -315,11 +322,18 @@ def fluid_step(
     ``damping`` [1/s] is an optional artificial drag for settling runs.
     """
     kick_drift(model, state, dt)
+    open_ = bool(model.open_boundaries)
+    if open_:
+        classify(model, state)
     nlist.update(state)
+    if open_:
+        impose(model, state)
     predict(model, state, dt)
     fluid_rates(model, state, nlist)
     if damping > 0.0:
-        state.a -= damping * state.v[: model.n_fluid]
+        state.a -= damping * state.v[: state.n_fluid]
+    if open_:
+        hold(state)
     correct(model, state, dt)
     if model.options.shift > 0.0:
         shift_particles(model, state, dt)
@@ -349,7 +363,7 @@ def fluid_state_problem(model: FluidModel, state: FluidState, max_mach: float) -
     """What is wrong with the fluid rows of ``state``, or None: a non-finite or non-positive
     value, or a particle faster than ``max_mach`` c0 (the weakly-compressible model broken)."""
     s, m = state, model
-    nf = m.n_fluid
+    nf = s.n_fluid
     i, i_fast, v2 = _first_bad_and_fastest(s.x, s.v, s.rho, nf)
     if i >= 0:
         return (

@@ -54,8 +54,10 @@ import math
 import numba as nb
 import numpy as np
 
-from ..core import kernel_w, periods, row_point, separation
-from .liquid import eos_density
+from ..core import kernel_grad_factor, kernel_sigma, kernel_w, periods, row_point, separation
+from ..errors import InputError
+from .liquid import eos_density, volumes
+from .sph import ETA2_ARTIFICIAL, ETA2_LAMINAR
 
 Array = np.ndarray
 
@@ -181,18 +183,33 @@ def lj_wall_forces(nf, x, offsets, indices, period, D, r0, dvdt):
             dvdt[i, 2] += a2
 
 
+@nb.njit(cache=True, inline="always")
+def _guard_push(d0, d1, d2, v, i, j, dim, r_guard, omega):
+    """The guard's acceleration of fluid row i from wall row j over their separation d = x_i -
+    x_j [m], as a factor of d [1/s^2]: (omega^2 (r_g - r) + omega max(approach speed, 0)) / r
+    within r_g, else 0 (module docstring)."""
+    r2 = d0 * d0 + d1 * d1 + d2 * d2
+    if r2 >= r_guard * r_guard or r2 == 0.0:
+        return 0.0
+    r = math.sqrt(r2)
+    u0 = v[i, 0] - v[j, 0]
+    u1 = v[i, 1] - v[j, 1]
+    u2 = (v[i, 2] - v[j, 2]) if dim == 3 else 0.0
+    approach = -(u0 * d0 + u1 * d1 + u2 * d2) / r
+    return (omega * omega * (r_guard - r) + omega * max(approach, 0.0)) / r
+
+
 @nb.njit(parallel=True, cache=True)
 def wall_guard_forces(nf, end, x, v, offsets, indices, period, r_guard, omega, dvdt):
     """Add the wall guard's acceleration (module docstring) to ``dvdt`` (nf, dim) [m/s^2].
 
     Guarded rows: the wall rows nf <= j < ``end`` (the fixed walls; an FSI solid's rows come
-    after them and are not guarded). ``r_guard`` [m], ``omega`` [1/s]; x, v (N, dim) [m, m/s].
+    after them and are guarded only with ``CouplingOptions.guard_solid``, whose reaction is
+    :func:`guard_reaction`). ``r_guard`` [m], ``omega`` [1/s]; x, v (N, dim) [m, m/s].
     Rows are sorted ascending, so the wall neighbours are read from the row's end.
     """
     dim = x.shape[1]
     p0, p1, p2 = periods(period, dim)
-    rg2 = r_guard * r_guard
-    w2 = omega * omega
     for i in nb.prange(nf):
         xi0, xi1, xi2 = row_point(x, i, dim)
         a0 = a1 = a2 = 0.0
@@ -203,15 +220,7 @@ def wall_guard_forces(nf, end, x, v, offsets, indices, period, r_guard, omega, d
             if j >= end:
                 continue
             d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            if r2 >= rg2 or r2 == 0.0:
-                continue
-            r = math.sqrt(r2)
-            u0 = v[i, 0] - v[j, 0]
-            u1 = v[i, 1] - v[j, 1]
-            u2 = (v[i, 2] - v[j, 2]) if dim == 3 else 0.0
-            approach = -(u0 * d0 + u1 * d1 + u2 * d2) / r
-            mag = (w2 * (r_guard - r) + omega * max(approach, 0.0)) / r
+            mag = _guard_push(d0, d1, d2, v, i, j, dim, r_guard, omega)
             a0 += mag * d0
             a1 += mag * d1
             a2 += mag * d2
@@ -219,6 +228,32 @@ def wall_guard_forces(nf, end, x, v, offsets, indices, period, r_guard, omega, d
         dvdt[i, 1] += a1
         if dim == 3:
             dvdt[i, 2] += a2
+
+
+@nb.njit(parallel=True, cache=True)
+def guard_reaction(nf, first, x, v, m, offsets, indices, period, r_guard, omega, out):
+    """The reaction [N] on the wall rows ``first``..N-1 of the wall guard's push on their fluid
+    neighbours (rows < nf): minus m_i times :func:`wall_guard_forces`'s pair term, with the
+    same arithmetic, so that the two cancel to round-off. ``out`` (N - first, dim)."""
+    n, dim = x.shape
+    p0, p1, p2 = periods(period, dim)
+    for w in nb.prange(n - first):
+        j = first + w
+        f0 = f1 = f2 = 0.0
+        for k in range(offsets[j], offsets[j + 1]):
+            i = indices[k]
+            if i >= nf:
+                break  # sorted rows: only walls follow
+            xi0, xi1, xi2 = row_point(x, i, dim)
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            mag = _guard_push(d0, d1, d2, v, i, j, dim, r_guard, omega)
+            f0 -= m[i] * (mag * d0)
+            f1 -= m[i] * (mag * d1)
+            f2 -= m[i] * (mag * d2)
+        out[w, 0] += f0
+        out[w, 1] += f1
+        if dim == 3:
+            out[w, 2] += f2
 
 
 def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array, Array]:
@@ -248,3 +283,99 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array,
                 deep &= in_any
         idx = idx[deep]
     return idx, hits[idx]
+
+
+@nb.njit(parallel=True, cache=True)
+def wall_reaction(
+    nf,
+    first,
+    x,
+    v,
+    vt_wall,
+    rho,
+    prho2,
+    m,
+    offsets,
+    indices,
+    period,
+    kind,
+    h,
+    c0,
+    alpha,
+    nu,
+    wall_viscous,
+    out,
+):
+    """Force [N] on the wall rows ``first``..N-1 from their fluid neighbours (rows < nf): the
+    negative of the wall terms of :func:`lagfsi.fluid.sph.rates_kernel`, pair by pair, with
+    the same arithmetic (x_fw from ``separation`` at the fluid row), so that the sum over the
+    interface cancels the fluid's to round-off. ``out`` (N - first, dim).
+
+    x, v (N, dim), rho, prho2 = p/rho^2, m (N,), vt_wall (N - nf, dim) as in the fluid kernel.
+    """
+    n, dim = x.shape
+    r2max = 4.0 * h * h
+    inv_h = 1.0 / h
+    sigma = kernel_sigma(kind, h, dim)
+    eta2 = ETA2_ARTIFICIAL * h * h
+    eta2l = ETA2_LAMINAR * h * h
+    p0, p1, p2 = periods(period, dim)
+    for w in nb.prange(n - first):
+        j = first + w
+        wv = j - nf
+        rhoj = rho[j]
+        mj = m[j]
+        f0 = f1 = f2 = 0.0
+        for k in range(offsets[j], offsets[j + 1]):
+            i = indices[k]
+            if i >= nf:
+                break  # sorted rows: only walls follow
+            xi0, xi1, xi2 = row_point(x, i, dim)
+            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            if r2 >= r2max or r2 == 0.0:
+                continue
+            f = kernel_grad_factor(kind, math.sqrt(r2), inv_h, sigma)  # as the fluid's kernel
+            rhoi = rho[i]
+            coef = -mj * (prho2[i] + prho2[j])
+            lam = 0.0
+            u0 = u1 = u2 = 0.0
+            if wall_viscous:
+                u0 = v[i, 0] - vt_wall[wv, 0]
+                u1 = v[i, 1] - vt_wall[wv, 1]
+                u2 = (v[i, 2] - vt_wall[wv, 2]) if dim == 3 else 0.0
+                udx = u0 * d0 + u1 * d1 + u2 * d2
+                if alpha > 0.0 and udx < 0.0:
+                    mu = h * udx / (r2 + eta2)
+                    coef -= mj * (-alpha * c0 * mu / (0.5 * (rhoi + rhoj)))
+                if nu > 0.0:
+                    lam = mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * f * r2 / (r2 + eta2l)
+            mi = m[i]
+            # the fluid particle's acceleration from this pair is coef f x_fw + lam u_fw
+            f0 -= mi * (coef * f * d0 + lam * u0)
+            f1 -= mi * (coef * f * d1 + lam * u1)
+            f2 -= mi * (coef * f * d2 + lam * u2)
+        out[w, 0] = f0
+        out[w, 1] = f1
+        if dim == 3:
+            out[w, 2] = f2
+
+
+def wall_forces(model, state, nlist) -> dict[str, np.ndarray]:
+    """Force [N] (per metre of depth in 2-D) the fluid exerts on each wall of ``model``, (dim,)
+    by wall name, at the state's positions, velocities and densities: the reaction of the wall
+    terms of the momentum equation (pressure, and with no-slip walls viscosity), summed over
+    each wall's particles (:func:`wall_reaction`; its volumes p / rho^2 recomputed from the
+    state). Adami walls only; ``nlist`` a neighbour list valid for the state."""
+    m, st, o, f = model, state, model.options, model.fluid
+    if not m.walls_in_sph:
+        raise InputError("fluid.wall", o.wall, "'adami' walls for wall forces")
+    nf = st.n_fluid
+    volumes(st.mass, st.rho, st.p, st.work_vol, st.work_prho2)
+    out = np.zeros((st.x.shape[0] - nf, m.dim))
+    wall_reaction(
+        nf, nf, st.x, st.v, st.vt_wall, st.rho, st.work_prho2, st.mass, nlist.offsets,
+        nlist.indices, m.period, o.kernel_kind, m.h, f.c0, o.alpha if o.artificial else 0.0,
+        f.nu if o.laminar else 0.0, o.wall_viscosity == "no_slip", out,
+    )  # fmt: skip
+    return {name: out[m.wall_of == k].sum(axis=0) for k, name in enumerate(m.wall_names)}

@@ -48,14 +48,10 @@ from ..core import (
     Options,
     Range,
     Shape,
-    kernel_grad_factor,
-    kernel_sigma,
     option,
-    periods,
     row_point,
     separation,
 )
-from ..fluid import ETA2_ARTIFICIAL, ETA2_LAMINAR
 from ..solid import DEFAULT_SAFETY, MAX_COURANT
 
 Array = np.ndarray
@@ -98,82 +94,13 @@ class CouplingOptions(Options):
         "solid's own ('solid') or 0 ('none': for a structure about as light as the water, "
         "where the term's feedback runs away; docs/design-notes.md)",
     )
-
-
-@nb.njit(parallel=True, cache=True)
-def wall_reaction(
-    nf,
-    first,
-    x,
-    v,
-    vt_wall,
-    rho,
-    prho2,
-    m,
-    offsets,
-    indices,
-    period,
-    kind,
-    h,
-    c0,
-    alpha,
-    nu,
-    wall_viscous,
-    out,
-):
-    """Force [N] on the wall rows ``first``..N-1 from their fluid neighbours (rows < nf): the
-    negative of the wall terms of :func:`lagfsi.fluid.sph.rates_kernel`, pair by pair, with
-    the same arithmetic (x_fw from ``separation`` at the fluid row), so that the sum over the
-    interface cancels the fluid's to round-off. ``out`` (N - first, dim).
-
-    x, v (N, dim), rho, prho2 = p/rho^2, m (N,), vt_wall (N - nf, dim) as in the fluid kernel.
-    """
-    n, dim = x.shape
-    r2max = 4.0 * h * h
-    inv_h = 1.0 / h
-    sigma = kernel_sigma(kind, h, dim)
-    eta2 = ETA2_ARTIFICIAL * h * h
-    eta2l = ETA2_LAMINAR * h * h
-    p0, p1, p2 = periods(period, dim)
-    for w in nb.prange(n - first):
-        j = first + w
-        wv = j - nf
-        rhoj = rho[j]
-        mj = m[j]
-        f0 = f1 = f2 = 0.0
-        for k in range(offsets[j], offsets[j + 1]):
-            i = indices[k]
-            if i >= nf:
-                break  # sorted rows: only walls follow
-            xi0, xi1, xi2 = row_point(x, i, dim)
-            d0, d1, d2 = separation(xi0, xi1, xi2, x, j, p0, p1, p2, dim)
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            if r2 >= r2max or r2 == 0.0:
-                continue
-            f = kernel_grad_factor(kind, math.sqrt(r2), inv_h, sigma)  # as the fluid's kernel
-            rhoi = rho[i]
-            coef = -mj * (prho2[i] + prho2[j])
-            lam = 0.0
-            u0 = u1 = u2 = 0.0
-            if wall_viscous:
-                u0 = v[i, 0] - vt_wall[wv, 0]
-                u1 = v[i, 1] - vt_wall[wv, 1]
-                u2 = (v[i, 2] - vt_wall[wv, 2]) if dim == 3 else 0.0
-                udx = u0 * d0 + u1 * d1 + u2 * d2
-                if alpha > 0.0 and udx < 0.0:
-                    mu = h * udx / (r2 + eta2)
-                    coef -= mj * (-alpha * c0 * mu / (0.5 * (rhoi + rhoj)))
-                if nu > 0.0:
-                    lam = mj * nu * (rhoi + rhoj) / (rhoi * rhoj) * f * r2 / (r2 + eta2l)
-            mi = m[i]
-            # the fluid particle's acceleration from this pair is coef f x_fw + lam u_fw
-            f0 -= mi * (coef * f * d0 + lam * u0)
-            f1 -= mi * (coef * f * d1 + lam * u1)
-            f2 -= mi * (coef * f * d2 + lam * u2)
-        out[w, 0] = f0
-        out[w, 1] = f1
-        if dim == 3:
-            out[w, 2] = f2
+    guard_solid: bool = option(
+        False,
+        "'wall' method, with the fluid's wall_guard on: guard the solid's particles too (a "
+        "fluid particle closer than sqrt(dim) dx / 2 is pushed off, the push's reaction added "
+        "to the interface force, so momentum stays conserved); for thin structures in a "
+        "flow, where the extrapolated wall pressure alone lets a particle through",
+    )
 
 
 @nb.njit(parallel=True, cache=True)

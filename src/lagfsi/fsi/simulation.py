@@ -47,23 +47,30 @@ from ..fluid import (
     FluidModel,
     FluidState,
     VerletList,
+    classify,
     correct,
     fluid_rates,
     fluid_state_problem,
+    guard_reaction,
+    hold,
+    impose,
     kick_drift,
     predict,
     shift_particles,
     time_step_limits,
+    wall_forces,
+    wall_reaction,
 )
 from ..solid import Model, Simulation, verlet_step
-from .coupling import REPULSION_KAPPA, CouplingOptions, repulsion_forces, solid_leaks, wall_reaction
+from .coupling import REPULSION_KAPPA, CouplingOptions, repulsion_forces, solid_leaks
 
 Array = np.ndarray
 
 
-def with_solid_walls(fluid: FluidModel, solid: Model) -> FluidModel:
+def with_solid_walls(fluid: FluidModel, solid: Model, guard: bool = False) -> FluidModel:
     """The fluid model with the solid's particles appended as moving wall rows ("wall"
-    coupling): fluid-like masses rho0 dx^dim, initial positions the solid's reference X."""
+    coupling): fluid-like masses rho0 dx^dim, initial positions the solid's reference X;
+    ``guard``: the fluid's wall guard acts on them too (CouplingOptions.guard_solid)."""
     n_s = solid.n
     rho0 = fluid.fluid.rho0
     mass = np.concatenate([fluid.mass, np.full(n_s, rho0 * fluid.dx**fluid.dim)])
@@ -77,27 +84,29 @@ def with_solid_walls(fluid: FluidModel, solid: Model) -> FluidModel:
         wall_of=np.concatenate([fluid.wall_of, np.full(n_s, len(fluid.wall_names), np.int32)]),
         wall_volume=np.concatenate([fluid.wall_volume, solid.volume / solid.thickness]),
         n_solid_wall=fluid.n_solid_wall + n_s,
+        guard_solid=guard,
     )
 
 
 class _CoupledList(VerletList):
     """The fluid's Verlet list, also rebuilt when a solid wall row has moved skin/2."""
 
-    def __init__(self, model: FluidModel, first_solid: int) -> None:
+    def __init__(self, model: FluidModel, n_solid_rows: int) -> None:
         super().__init__(model)
-        self.first_solid = first_solid
+        self.n_solid_rows = n_solid_rows  # the state's last rows (their first moves with
+        # the fluid's row count when open boundaries add and delete fluid rows)
         self.solid_built: Array | None = None
 
     def needs_rebuild(self, state: FluidState) -> bool:
         if super().needs_rebuild(state) or self.solid_built is None:
             return True
-        d = state.x[self.first_solid :] - self.solid_built
+        d = state.x[state.x.shape[0] - self.n_solid_rows :] - self.solid_built
         return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
 
     def update(self, state: FluidState, force: bool = False) -> bool:
         rebuilt = super().update(state, force)
         if rebuilt:
-            self.solid_built = state.x[self.first_solid :].copy()
+            self.solid_built = state.x[state.x.shape[0] - self.n_solid_rows :].copy()
         return rebuilt
 
 
@@ -125,6 +134,11 @@ class CoupledSimulation(Stepper):
         self.options = o = options or CouplingOptions()
         self.log = log or (lambda _msg: None)
         self.check_every = int(check_every)
+        if fluid.open_boundaries and o.method != "wall":
+            raise InputError(
+                "fluid.open_boundaries", [b.name for b in fluid.open_boundaries],
+                'the "wall" coupling with open boundaries (inflow and outflow)',
+            )  # fmt: skip
         if solid.dim != fluid.dim:
             raise InputError("solid.dim", solid.dim, f"the fluid's dimension {fluid.dim}")
         if abs(solid.dx - fluid.dx) > 1e-9 * fluid.dx:
@@ -138,11 +152,11 @@ class CoupledSimulation(Stepper):
             )
         self.solid = Simulation(solid, safety=o.solid_safety, log=None)
         self.thickness = solid.thickness if solid.dim == 2 else 1.0
-        self.first_solid = fluid.n  # the solid's first row in the fluid state ("wall" method)
-        self.fluid = with_solid_walls(fluid, solid) if o.method == "wall" else fluid
+        guard = o.guard_solid and fluid.options.wall_guard
+        self.fluid = with_solid_walls(fluid, solid, guard) if o.method == "wall" else fluid
         self.fstate = FluidState.initial(self.fluid)
         fm, fs = self.fluid, self.fstate
-        self.nlist = _CoupledList(fm, self.first_solid if o.method == "wall" else fm.n)
+        self.nlist = _CoupledList(fm, solid.n if o.method == "wall" else 0)
         self.f_solid = np.zeros((solid.n, solid.dim))  # interface force on the solid [N]
         self._cross: tuple[Array, Array] | None = None  # repulsive: fluid + solid CSR
         self._cross_built: Array | None = None
@@ -157,6 +171,8 @@ class CoupledSimulation(Stepper):
             raise InputError(
                 "fluid", "initial state", f"no fluid inside the solid ({exc})"
             ) from exc
+        if fm.open_boundaries:
+            impose(fm, fs)
         self._rates(self.solid.dt)
         lim = time_step_limits(fm, fs)
         if dt is not None:
@@ -179,6 +195,11 @@ class CoupledSimulation(Stepper):
         )
         self.keep_good()
 
+    @property
+    def first_solid(self) -> int:
+        """The solid's first row in the fluid state ("wall" method; its length otherwise)."""
+        return self.fstate.x.shape[0] - self.nlist.n_solid_rows
+
     # -- one step ---------------------------------------------------------------------------
     def advance(self, dt: float, damping: float = 0.0) -> None:
         """One coupled step of size ``dt`` [s] (module docstring; the run loop always passes
@@ -186,10 +207,13 @@ class CoupledSimulation(Stepper):
         equilibrium (0 for dynamics)."""
         fm, fs, s = self.fluid, self.fstate, self.solid
         st, sm = s.state, s.model
-        nf, k = fm.n_fluid, self.substeps
+        k = self.substeps
         f_last = self.f_solid.copy()  # F^n
-        # 1. the fluid's half kick and drift
+        # 1. the fluid's half kick and drift; with open boundaries the zones by position
         kick_drift(fm, fs, dt)
+        open_ = bool(fm.open_boundaries)
+        if open_:
+            classify(fm, fs)
         # 2. the solid sub-cycles with F^n held; its acceleration is linear in the held force,
         # so switching the held force updates a without a new evaluation
         held = self.thickness * f_last
@@ -201,14 +225,18 @@ class CoupledSimulation(Stepper):
             verlet_step(sm, st, s.forces, h, s.free, held)
             if damping > 0.0:
                 st.v *= decay
-        # 3. + 4. the walls follow the solid; neighbours
+        # 3. + 4. the walls follow the solid; neighbours (open boundaries: rows deleted and
+        # created at a rebuild, then the buffers' imposed values)
         self._sync_walls(dt)
         self._neighbours()
+        fs = self.fstate
+        if open_:
+            impose(fm, fs)
         # 5. fluid predictor, rates and the new interface force F^{n+1}
         predict(fm, fs, dt)
         self._rates(dt)
         if damping > 0.0:
-            fs.a -= damping * fs.v[:nf]
+            fs.a -= damping * fs.v[: fs.n_fluid]
         # 6. the fluid's corrector; the solid's correction impulse dt ((F^n + F^{n+1})/2 - F^n)
         correct(fm, fs, dt)
         corr = (0.5 * dt * self.thickness) * (self.f_solid - f_last)
@@ -222,7 +250,8 @@ class CoupledSimulation(Stepper):
         the fluid's wall rows ("wall" method)."""
         if self.options.method != "wall":
             return
-        s, fs, j = self.solid, self.fstate, self.first_solid
+        s, fs = self.solid, self.fstate
+        j = self.first_solid
         m = s.model
         x_new = s.state.positions(m.X)
         if dt > 0.0:
@@ -230,12 +259,12 @@ class CoupledSimulation(Stepper):
             fs.v[j:] = (x_new - fs.x[j:]) / dt
         fs.x[j:] = x_new
         if self.options.wall_acceleration == "solid":
-            fs.wall_acc[j - self.fluid.n_fluid :] = s.state.a * s.free
+            fs.wall_acc[fs.wall_acc.shape[0] - m.n :] = s.state.a * s.free
 
     def _combined_positions(self) -> Array:
         """("repulsive") fluid rows then solid rows, current positions (n_fluid + n_solid, dim)."""
         xs = self.solid.state.positions(self.solid.model.X)
-        return np.ascontiguousarray(np.concatenate([self.fstate.x[: self.fluid.n_fluid], xs]))
+        return np.ascontiguousarray(np.concatenate([self.fstate.x[: self.fstate.n_fluid], xs]))
 
     def _neighbours(self, force: bool = False) -> None:
         fm, fs = self.fluid, self.fstate
@@ -258,9 +287,9 @@ class CoupledSimulation(Stepper):
             if rebuilt or moved:
                 self._cross = neighbor_csr(x, fm.dx + skin)
                 self._cross_built = x
-                self._check_solid_leaks(x, *self._cross, fm.n_fluid)
+                self._check_solid_leaks(x, *self._cross, fs.n_fluid)
         if rebuilt and self.options.container is not None:
-            xf = fs.x[: fm.n_fluid]
+            xf = fs.x[: fs.n_fluid]
             out = np.flatnonzero(~self.options.container.contains(xf))
             if out.size:
                 i = int(out[0])
@@ -273,8 +302,8 @@ class CoupledSimulation(Stepper):
 
     def _check_solid_leaks(self, x: Array, off: Array, idx: Array, first: int) -> None:
         fm, fs = self.fluid, self.fstate
-        hit = np.empty(fm.n_fluid, np.int64)
-        solid_leaks(fm.n_fluid, first, x, off, idx, 0.5 * fm.dx, hit)
+        hit = np.empty(fs.n_fluid, np.int64)
+        solid_leaks(fs.n_fluid, first, x, off, idx, 0.5 * fm.dx, hit)
         bad = np.flatnonzero(hit >= 0)
         if bad.size:
             i = int(bad[0])
@@ -290,8 +319,10 @@ class CoupledSimulation(Stepper):
     def _rates(self, dt: float) -> None:
         """Fluid rates and the interface forces at the current states."""
         fm, fs, o = self.fluid, self.fstate, self.options
-        nf = fm.n_fluid
+        nf = fs.n_fluid
         fluid_rates(fm, fs, self.nlist)
+        if fm.open_boundaries:
+            hold(fs)
         if o.method == "wall":
             f = fm.fluid
             opt = fm.options
@@ -301,6 +332,12 @@ class CoupledSimulation(Stepper):
                 opt.alpha if opt.artificial else 0.0, f.nu if opt.laminar else 0.0,
                 opt.wall_viscosity == "no_slip", self.f_solid,
             )  # fmt: skip
+            if fm.guard_solid:  # the guard's push on the fluid, back on the solid
+                guard_reaction(
+                    nf, self.first_solid, fs.x, fs.v, fs.mass, self.nlist.offsets,
+                    self.nlist.indices, fm.period, 0.5 * math.sqrt(fm.dim) * fm.dx,
+                    f.c0 / fm.h, self.f_solid,
+                )  # fmt: skip
             return
         s = self.solid
         m_all = np.concatenate([fs.mass[:nf], s.model.mass / self.thickness])
@@ -418,8 +455,9 @@ class CoupledSimulation(Stepper):
         self.solid.restore({k[6:]: v for k, v in data.items() if k.startswith("solid.")}, path)
         st = self.fstate
         new = st.from_checkpoint(data, "fluid.", path)
-        nf = self.fluid.n_fluid
-        if not np.array_equal(new.x[nf : self.first_solid], st.x[nf : self.first_solid]):
+        n_fixed = self.fluid.n_wall - self.fluid.n_solid_wall
+        new_walls = new.x[new.n_fluid : new.n_fluid + n_fixed]
+        if not np.array_equal(new_walls, st.x[st.n_fluid : st.n_fluid + n_fixed]):
             raise InputError("restart", path, "a checkpoint of this case (the walls differ)")
         self.fstate = new
         self.dt = float(data["dt"])
@@ -441,19 +479,25 @@ class CoupledSimulation(Stepper):
     # -- results ----------------------------------------------------------------------------
     def momentum(self) -> Array:
         """Total momentum of fluid and solid (dim,) [kg m/s] (per metre of depth in 2-D)."""
-        nf = self.fluid.n_fluid
+        nf = self.fstate.n_fluid
         pf = np.sum(self.fstate.mass[:nf, None] * self.fstate.v[:nf], axis=0)
         s = self.solid
         return pf + np.sum(s.model.mass[:, None] * s.state.v, axis=0) / self.thickness
 
     def kinetic_energy(self) -> float:
         """Kinetic energy of fluid plus solid [J] (per metre of depth in 2-D)."""
-        nf = self.fluid.n_fluid
+        nf = self.fstate.n_fluid
         v = self.fstate.v[:nf]
         ef = 0.5 * np.sum(self.fstate.mass[:nf] * np.einsum("ij,ij->i", v, v))
         vs = self.solid.state.v
         es = 0.5 * np.sum(self.solid.model.mass * np.einsum("ij,ij->i", vs, vs)) / self.thickness
         return float(ef + es)
+
+    def wall_forces(self) -> dict[str, Array]:
+        """Force [N] (per metre of depth in 2-D) the fluid exerts on each of its walls, (dim,)
+        by name, and on the solid ("solid", "wall" coupling), at the current state
+        (:func:`~lagfsi.fluid.walls.wall_forces`)."""
+        return wall_forces(self.fluid, self.fstate, self.nlist)
 
     def fluid_fields(self) -> dict[str, Array]:
         """Per fluid particle, in the builder's order: x, v, rho, p (SI)."""

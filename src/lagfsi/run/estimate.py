@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import Case, PointsShape, build_shape
+from ..core import Box
 from ..errors import InputError
 from ..fluid import FluidBuilder
 
@@ -103,6 +104,9 @@ def case_size(case: Case) -> Size:
     if hasattr(spec, "fluid_bodies"):
         nf = sum(_shape_count(b.shape, f"case.fluid_bodies[{k}].shape", dim, dx, case)
                  for k, b in enumerate(spec.fluid_bodies))  # fmt: skip
+        # the open boundaries' buffers start full of fluid (FluidBuilder.build)
+        nf += sum(count_particles(Box(tuple(o.lower), tuple(o.upper)), dx)
+                  for o in [*spec.inflow, *spec.outflow])  # fmt: skip
         walls = [build_shape(w.shape, f"case.walls[{k}].shape", dim, dx)
                  for k, w in enumerate(spec.walls)]  # fmt: skip
         if spec.tank is not None:

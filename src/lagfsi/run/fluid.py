@@ -17,22 +17,22 @@ from .common import PhysicsRun
 def fluid_frame(
     model: FluidModel, state: FluidState, walls: bool = True
 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Positions [m] and fields of a frame: the fluid rows in builder order, then the wall rows
-    if ``walls`` (docs/outputs.md)."""
+    """Positions [m] and fields of a frame: the fluid rows by id (the builder's order, then
+    particles an inflow created), then the wall rows if ``walls`` (docs/outputs.md)."""
     f = state.fluid_fields()
-    nf, nw = model.n_fluid, (model.n_wall if walls else 0)
+    nf, nw = state.n_fluid, (model.n_wall if walls else 0)
     sl = slice(nf, nf + nw)
     fields = {
         "velocity": pad3(np.concatenate([f["v"], state.v[sl]])),
         "density": np.concatenate([f["rho"], state.rho[sl]]),
         "pressure": np.concatenate([f["p"], state.p[sl]]),
         "kind": np.concatenate([np.zeros(nf, np.int32), np.ones(nw, np.int32)]),
-        "id": np.concatenate([np.arange(nf), model.wall_of[:nw]]).astype(np.int32),
+        "id": np.concatenate([f["id"], model.wall_of[:nw]]).astype(np.int32),
     }
+    if model.open_boundaries:  # 0 the domain, k + 1 open boundary k's buffer, -1 leaving
+        fields["zone"] = np.concatenate([f["zone"], np.zeros(nw, np.int8)]).astype(np.int32)
     if state.work_lam.shape == (nf,):  # with shifting: the free surface it detected
-        inv = np.empty(nf, np.int64)
-        inv[state.ids] = np.arange(nf)
-        lam = state.work_lam[inv]
+        lam = state.work_lam[np.argsort(state.ids, kind="stable")]
         fields["surface_lambda"] = np.concatenate([lam, np.ones(nw)])
         fields["free_surface"] = np.concatenate(
             [(lam < SURFACE_LAMBDA).astype(np.int32), np.zeros(nw, np.int32)]
@@ -57,6 +57,10 @@ class FluidRun(PhysicsRun):
         self.phase = "drag" if s.damping > 0 else "free"
         self.vtk = VtkSeries(out_dir, "particles") if case.spec.output.vtk else None
         self.limits = time_step_limits(self.sim.model, self.sim.state)
+        # with open boundaries: the net mass that has entered the domain through each [kg]
+        # (negative through an outflow); fluid_mass_kg is the domain's, buffers left out
+        bounds = self.sim.model.open_boundaries
+        self.columns = FluidRun.columns + [f"net_mass_in_{b.name}_kg" for b in bounds]
 
     def goal(self) -> tuple[int | None, float | None]:
         s = self.case.spec.simulation
@@ -76,11 +80,12 @@ class FluidRun(PhysicsRun):
 
     def row(self) -> list[float]:
         sim, st = self.sim, self.sim.state
-        nf = sim.model.n_fluid
+        nf = st.n_fluid
         v, rho, p = st.v[:nf], st.rho[:nf], st.p[:nf]
         speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", v, v), initial=0.0)))
         return [st.step, st.t, st.dt, sim.kinetic_energy(), sim.fluid_mass(), speed,
-                float(rho.min()), float(rho.max()), float(p.min()), float(p.max())]  # fmt: skip
+                float(rho.min()), float(rho.max()), float(p.min()), float(p.max()),
+                *st.open_mass.tolist()]  # fmt: skip
 
     def frames(self) -> None:
         if self.vtk is not None:
@@ -94,7 +99,7 @@ class FluidRun(PhysicsRun):
 
     def describe(self) -> dict[str, Any]:
         m = self.sim.model
-        return {"fluid_particles": m.n_fluid, "wall_particles": m.n_wall,
+        return {"fluid_particles": self.sim.state.n_fluid, "wall_particles": m.n_wall,
                 "dt_limits_s": self.limits, "dt_s": self.sim.dt0,
                 "neighbour_rebuilds": self.sim.nlist.rebuilds}  # fmt: skip
 

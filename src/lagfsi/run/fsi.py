@@ -48,7 +48,7 @@ class CoupledRun(PhysicsRun):
 
     def row(self) -> list[float]:
         sim = self.sim
-        nf = sim.fluid.n_fluid
+        nf = sim.fstate.n_fluid
         mom = np.zeros(3)
         mom[: sim.fluid.dim] = sim.momentum()
         u = sim.solid.state.u
@@ -72,6 +72,6 @@ class CoupledRun(PhysicsRun):
 
     def describe(self) -> dict[str, Any]:
         sim = self.sim
-        return {"solid_particles": sim.solid.model.n, "fluid_particles": sim.fluid.n_fluid,
+        return {"solid_particles": sim.solid.model.n, "fluid_particles": sim.fstate.n_fluid,
                 "fluid_dt_s": sim.dt, "solid_substeps": sim.substeps,
                 "steps_planned": self.total_steps()}  # fmt: skip

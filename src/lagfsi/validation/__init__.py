@@ -14,6 +14,8 @@ from . import cases
 from .bar import compression, shear, tension
 from .bending import bending
 from .branching import branching
+from .channel import poiseuille_open
+from .cylinder import cylinder, cylinder_shedding
 from .dambreak import dambreak
 from .fluid import hydrostatic, poiseuille
 from .fracture import fracture
@@ -27,6 +29,7 @@ from .report import CaseResult, format_table, write_json_atomic
 from .report_md import write_report, write_results
 from .taylor_green import taylor_green
 from .turek_hron import csm
+from .turek_hron_fsi import turek_hron_fsi1
 from .vessel import vessel
 
 CASES: dict[str, Callable[[], CaseResult]] = {
@@ -40,11 +43,15 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "hydrostatic": hydrostatic,
     "dambreak": dambreak,
     "poiseuille": poiseuille,
+    "poiseuille_open": poiseuille_open,
     "taylor_green": taylor_green,
+    "cylinder": cylinder,
+    "cylinder_shedding": cylinder_shedding,
     "vessel": vessel,
     "gate": gate,
     "bending": bending,
     "csm": csm,
+    "turek_hron_fsi1": turek_hron_fsi1,
     "fracture": fracture,
     "branching": branching,
     "kalthoff": kalthoff,
