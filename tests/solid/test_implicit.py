@@ -28,7 +28,8 @@ def cantilever(n: int, load: float = 1e3, plane: str = "stress", length: int = 1
     "dim, options",
     [(2, lf.SolidOptions()), (3, lf.SolidOptions()), (2, lf.SolidOptions(model="pair_bond")),
      (2, lf.SolidOptions(strain="linear", horizon_dx=2.5)),
-     (2, lf.SolidOptions(order=2, horizon_dx=2.01)), (3, lf.SolidOptions(order=2, horizon_dx=2.01))],
+     (2, lf.SolidOptions(order=2, horizon_dx=2.01)),
+     pytest.param(3, lf.SolidOptions(order=2, horizon_dx=2.01), marks=pytest.mark.slow)],
     ids=["2d", "3d", "pair_bond", "wide-linear", "order2-2d", "order2-3d"],
 )  # fmt: skip
 def test_the_tangent_is_the_derivative_of_the_force(dim, options):

@@ -75,6 +75,7 @@ def test_a_centre_crack_grows_near_the_lefm_stress_and_releases_about_g_c():
     assert s["G"] == pytest.approx(GLASS.fracture_energy, rel=0.2)
 
 
+@pytest.mark.slow  # 11-16 s; the fast tier keeps the static criterion and the centre crack
 def test_a_ramped_run_breaks_where_the_static_criterion_says_and_below_rayleigh_speed():
     """10 particles per a (at 5 the crack jumps its first 4 dx: initiation is not resolved)."""
     s = static_critical(10)
