@@ -1,7 +1,7 @@
 """lagfsi against PySPH in the same run: particle-updates per second (particles x steps / s).
 
     bash benchmarks/install_pysph.sh .venv-pysph
-    python benchmarks/peers.py --pysph .venv-pysph [--repeats 3] [--steps 300]
+    python benchmarks/peers.py --pysph .venv-pysph [--repeats 3] [--steps 300] [--only "dam"]
 
 Solid: PySPH's ``solid_mech.rings`` (two colliding elastic rings, Gray, Monaghan & Swift 2001:
 E = 1e7 Pa, nu = 0.3975, rho = 1, dx = 0.5 mm, 17 592 particles, CubicSpline h = 1.5 dx)
@@ -14,7 +14,9 @@ of the same 1 x 2 m column in a 4 x 4 m tank at the same dx (Wendland C2, h = 1.
 10 sqrt(2 g 2 m), Adami walls), twice: lagfsi with Molteni's delta-SPH (one pass) against
 PySPH's default (no density diffusion, one pass), and lagfsi's default Antuono delta-SPH (the
 renormalised density gradient: one more pass) against PySPH's ``--delta-sph`` (Marrone et al.
-2011: the same renormalised gradient, two more passes). Updates count every particle the step computes on each side: PySPH's fluid and
+2011: the same renormalised gradient, two more passes), and once more with lagfsi's particle
+shifting on (C = 8, Sun et al. 2017's delta+ shift; PySPH's WCSPH scheme has none) against
+the same PySPH run. ``--only TEXT`` runs the cases whose name holds TEXT. Updates count every particle the step computes on each side: PySPH's fluid and
 boundary, lagfsi's fluid (its wall rows are extrapolated, not integrated). Both sides run
 alternately, each repeat; medians and their ratio are printed, with the machine load seen
 before each timing (a busy second core spoils 2-thread timings).
@@ -72,11 +74,11 @@ DAMBREAK_DX = 0.005  # m: PySPH's dam_break_2d column (1 x 2 m) at 80,000 fluid 
 
 
 def lagfsi_dambreak(
-    steps: int, dx: float = DAMBREAK_DX, diffusion: str = "antuono"
+    steps: int, dx: float = DAMBREAK_DX, diffusion: str = "antuono", shift: float = 0.0
 ) -> tuple[int, float]:
     """PySPH's dam_break_2d geometry in lagfsi with delta-SPH ``diffusion`` ("antuono": with
-    the renormalised density gradient, one more pass; "molteni": none); return (fluid
-    particles, loop seconds)."""
+    the renormalised density gradient, one more pass; "molteni": none) and particle shifting
+    ``shift`` (0: off); return (fluid particles, loop seconds)."""
     from lagfsi.core.geometry import Box
     from lagfsi.fluid.builder import FluidBuilder
     from lagfsi.fluid.liquid import Fluid
@@ -88,7 +90,8 @@ def lagfsi_dambreak(
     b = FluidBuilder(2, dx, fluid, gravity=(0.0, -g))
     b.add_fluid(Box((0.0, 0.0), (1.0, 2.0)), pressure=lambda X: 1000.0 * g * (2.0 - X[:, 1]))
     b.add_tank((0.0, 0.0), (4.0, 4.0))
-    sim = FluidSimulation(b.build(FluidOptions(h_dx=1.3, diffusion=diffusion)), log=None)
+    opts = FluidOptions(h_dx=1.3, diffusion=diffusion, shift=shift)
+    sim = FluidSimulation(b.build(opts), log=None)
     sim.run(steps=5)  # compile / load the kernels, first neighbour lists
     t0 = time.perf_counter()
     sim.run(steps=steps)
@@ -134,6 +137,7 @@ def main() -> None:
     ap.add_argument("--pysph", required=True, help="virtual environment with pysph installed")
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--only", default="", help="run only the cases whose name holds this text")
     a = ap.parse_args()
     dam = ("--dx", str(DAMBREAK_DX))
     cases = {
@@ -142,7 +146,11 @@ def main() -> None:
             lambda steps: lagfsi_dambreak(steps, diffusion="molteni"), "dam_break_2d", dam),
         "dam break, dx = 5 mm, lagfsi Antuono delta-SPH, PySPH --delta-sph (Marrone)": (
             lagfsi_dambreak, "dam_break_2d", (*dam, "--delta-sph")),
+        "dam break, dx = 5 mm, lagfsi Antuono delta-SPH + shifting (C = 8), PySPH --delta-sph": (
+            lambda steps: lagfsi_dambreak(steps, shift=8.0), "dam_break_2d", (*dam, "--delta-sph")),
     }  # fmt: skip
+    if a.only:
+        cases = {k: v for k, v in cases.items() if a.only in k}
     rows = []
     for name, (ours_fn, example, extra) in cases.items():
         pysph_run(a.pysph, example, 5, extra)  # warm-up: PySPH compiles its kernels
