@@ -5,14 +5,14 @@ import numpy as np
 import pytest
 
 from lagfsi.validation.channel import parabola
-from lagfsi.validation.cylinder import cylinder_case, lift_frequency
+from lagfsi.validation.cylinder import cylinder_case, peak_frequency
 
 
-def test_the_lift_frequency_is_the_spectral_peak_of_a_noisy_sine():
+def test_the_peak_frequency_is_the_spectral_peak_of_a_noisy_sine():
     rng = np.random.default_rng(1)
     t = np.arange(5.0, 8.0, 0.01)
     cl = 0.8 * np.sin(2 * np.pi * 3.07 * t + 0.4) + 0.02 + 0.2 * rng.standard_normal(t.size)
-    assert lift_frequency(t, cl) == pytest.approx(3.07, rel=0.005)
+    assert peak_frequency(t, cl) == pytest.approx(3.07, rel=0.005)
 
 
 @pytest.mark.parametrize("dx", [0.01, 0.005])

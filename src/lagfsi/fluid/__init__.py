@@ -9,7 +9,7 @@ the static :class:`FluidModel` and the changing :class:`FluidState`, made by
 from .builder import FluidBuilder
 from .liquid import WATER, Fluid
 from .model import FluidModel, FluidState
-from .open_boundary import OpenBoundary, classify, hold, impose
+from .open_boundary import OpenBoundary, classify, hold, impose, min_layers
 from .options import FluidOptions
 from .packing import gradient_moment, pack_fluid_points
 from .shifting import SURFACE_LAMBDA, shift_particles
@@ -33,5 +33,5 @@ __all__ = [
     "gradient_moment", "pack_fluid_points", "SURFACE_LAMBDA", "shift_particles", "FluidSimulation", "ETA2_ARTIFICIAL",
     "ETA2_LAMINAR", "VerletList", "check_leaks", "correct", "fluid_rates",
     "fluid_state_problem", "fluid_step", "kick_drift", "predict", "time_step_limits",
-    "find_leaks", "guard_reaction", "wall_forces", "wall_reaction", "OpenBoundary", "classify", "hold", "impose",
+    "find_leaks", "guard_reaction", "wall_forces", "wall_reaction", "OpenBoundary", "classify", "hold", "impose", "min_layers",
 ]  # fmt: skip

@@ -14,7 +14,7 @@ from ..core import Box, fill, neighbor_csr, neighbor_csr_periodic
 from ..errors import InputError, check_positive
 from .liquid import Fluid
 from .model import FluidModel
-from .open_boundary import make_boundary
+from .open_boundary import make_boundary, min_layers
 from .options import FluidOptions
 from .walls import find_leaks
 
@@ -226,7 +226,7 @@ class FluidBuilder:
         if not self.fluid_parts:
             raise InputError("fluid", [], "at least one add_fluid")
         h = opts.h_dx * self.dx
-        depth = 2.0 * h + 0.5 * opts.skin * h
+        depth = min_layers(opts.h_dx, opts.skin) * self.dx
         boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p)
                       for n, i, lo, hi, d, v, p in self.open]  # fmt: skip
         parts = list(self.fluid_parts)

@@ -88,6 +88,13 @@ class OpenBoundary:
         return v
 
 
+def min_layers(h_dx: float, skin: float) -> int:
+    """The fewest lattice layers a buffer may have at smoothing length ``h_dx`` dx and Verlet
+    skin ``skin`` h (FluidOptions): 2h + skin h / 2, the kernel support and the most a
+    particle moves between rebuilds (module docstring)."""
+    return math.ceil(2.0 * h_dx + 0.5 * skin * h_dx - 1e-9)
+
+
 def parse_direction(field: str, direction: str, dim: int) -> tuple[int, int]:
     """(axis, sign) of a direction such as "+x" or "-y"."""
     d = str(direction).strip().lower()

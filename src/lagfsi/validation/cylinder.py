@@ -19,13 +19,13 @@ spectrum the particle noise does not swamp, and from the lift's beside it.
 
 from __future__ import annotations
 
-import math
 import os
 import time
 
 import numpy as np
 
 from ..case import Case
+from ..fluid import FluidOptions, min_layers
 from .cases import data as builtin_case_dict
 from .report import CaseResult
 
@@ -49,8 +49,8 @@ def cylinder_case(dx: float | None = None, u_m: float = 0.3, c0: float | None = 
         s["end_time"] = t_end
     if c0 is not None:
         d["liquid"]["c0"] = c0
-    h_dx, skin = 1.5, 0.25  # the defaults (FluidOptions)
-    depth = math.ceil(2.0 * h_dx + 0.5 * skin * h_dx - 1e-9) * dx
+    opts = FluidOptions(**d["fluid"])
+    depth = min_layers(opts.h_dx, opts.skin) * dx
     d["inflow"][0]["lower"][0] = -depth
     d["outflow"][0]["upper"][0] = 2.2 + depth
     expr = d["inflow"][0]["velocity_field"][0]
@@ -87,7 +87,7 @@ def cylinder_run(case: Case, u_m: float, window: tuple[float, float], sample_dt:
     }  # fmt: skip
 
 
-def lift_frequency(t: np.ndarray, cl: np.ndarray) -> float:
+def peak_frequency(t: np.ndarray, cl: np.ndarray) -> float:
     """The frequency [Hz] of the largest peak of the spectrum of a signal ``cl`` sampled at
     even times ``t`` [s] (its mean removed, Hann window, zero-padded 8x), refined by a
     parabola through the peak and its two neighbours."""
@@ -143,11 +143,11 @@ def cylinder_shedding(out_dir: str | None = None, dx: float | None = None) -> Ca
         "steps": r["steps"], "run_s": r["wall_s"],
     }  # fmt: skip
     cd, cl = r["coef"][:, 0], r["coef"][:, 1]
-    f = lift_frequency(r["t"], r["wake_vy"])
+    f = peak_frequency(r["t"], r["wake_vy"])
     res.add("St", f * D / r["U"], ST_2D2, 0.05,
             "f D / U, f the spectral peak of the transverse velocity 2.5 D behind the "
             "cylinder's centre (kernel-averaged probe), 5-8 s")  # fmt: skip
-    res.add("St_lift", lift_frequency(r["t"], cl) * D / r["U"], ST_2D2, None,
+    res.add("St_lift", peak_frequency(r["t"], cl) * D / r["U"], ST_2D2, None,
             "the same from the lift's spectrum (its particle noise can outweigh the shedding)")  # fmt: skip
     res.add("C_D_max", cd.max(), CD_MAX_2D2, None, "largest sampled drag coefficient")
     res.add("C_L_max", cl.max(), CL_MAX_2D2, None, "largest sampled lift coefficient")
