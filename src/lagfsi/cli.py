@@ -129,7 +129,9 @@ def cases(copy_to: str | None) -> None:
 
 @main.command()
 @click.argument("case", required=False)
-@click.option("--full", is_flag=True, help="Run the whole validation suite (about 20 minutes).")
+@click.option(
+    "--full", is_flag=True, help="Run the whole validation suite (about 80 minutes on 2 cores)."
+)
 @click.option(
     "--json",
     "json_path",

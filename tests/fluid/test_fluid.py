@@ -160,6 +160,8 @@ def test_rollback_snapshot_leaves_out_the_work_arrays_and_continues_exactly():
 
     sim = FluidSimulation(_block(n=10, walls=True, gravity=(0.0, -G)), log=None)
     sim.run(steps=5)
+    # a rollback rebuilds (and re-sorts) the neighbour list: so does the run it is compared with
+    sim.nlist.update(sim.state, force=True)
     snap = sim.state.snapshot()
     assert all(getattr(snap, k).size == 0 for k in snap.WORK)
     assert snap.a.shape == sim.state.a.shape  # the last rates: needed by the next kick

@@ -14,7 +14,7 @@ from lagfsi.fluid.open_boundary import LEAVING, _classify, kernel_fit
 from lagfsi.validation.cases import data as case_data
 
 DX, H, LX, U = 0.01, 0.1, 0.3, 0.5
-DEPTH = 4 * DX
+DEPTH = 5 * DX  # 2h + skin h / 2 = 4.25 dx at h = 2 dx
 
 
 def _channel(u=U, viscosity="artificial", velocity=None, shift=0.0) -> FluidSimulation:
@@ -111,7 +111,7 @@ def test_a_reversed_flow_leaves_through_the_inflow_and_enters_through_the_outflo
     # particles (velocity extrapolated from the domain) come back in, and the books balance
     sim = _channel(u=-U, velocity=[-U, 0.0])
     m0 = sim.fluid_mass()
-    t_end = 0.05  # 2.5 layers: the outflow buffer (4 layers) does not run dry
+    t_end = 0.05  # 2.5 layers: the outflow buffer (5 layers) does not run dry
     sim.run(t_end=t_end)
     st = sim.state
     layer = (H / DX) * 1000.0 * DX * DX
@@ -149,10 +149,10 @@ def test_a_restart_continues_bit_for_bit_while_rows_come_and_go():
 @pytest.mark.parametrize(
     "lower, upper, direction, message",
     [
-        ((-0.02, 0.0), (0.0, H), "+x", "at least 4 layers"),  # too shallow for 2h + skin/2
-        ((-0.045, 0.0), (0.0, H), "+x", "whole number of layers"),
-        ((-0.04, 0.0), (0.0, H), "x", "'+x', '-x'"),
-        ((-0.04, 0.0), (0.0, H), "+z", "'+x', '-x'"),  # not an axis of a 2-D case
+        ((-0.02, 0.0), (0.0, H), "+x", "at least 5 layers"),  # too shallow for 2h + skin/2
+        ((-0.055, 0.0), (0.0, H), "+x", "whole number of layers"),
+        ((-0.05, 0.0), (0.0, H), "x", "'+x', '-x'"),
+        ((-0.05, 0.0), (0.0, H), "+z", "'+x', '-x'"),  # not an axis of a 2-D case
     ],
 )
 def test_a_bad_buffer_is_a_clear_input_error(lower, upper, direction, message):
@@ -167,13 +167,13 @@ def test_a_bad_buffer_is_a_clear_input_error(lower, upper, direction, message):
 def test_an_inflow_velocity_of_the_wrong_shape_or_a_reused_name_is_refused():
     b = FluidBuilder(2, DX, Fluid(rho0=1000.0, c0=10.0))
     with pytest.raises(InputError, match="inflow\\[in\\].velocity"):
-        b.add_inflow("in", (-0.04, 0), (0, H), "+x", [1.0, 2.0, 3.0])
+        b.add_inflow("in", (-0.05, 0), (0, H), "+x", [1.0, 2.0, 3.0])
     b.add_outflow("in", (LX, 0), (LX + DEPTH, H), "+x")
     with pytest.raises(InputError, match="open_boundary.name"):
-        b.add_inflow("in", (-0.04, 0), (0, H), "+x", [U, 0.0])
+        b.add_inflow("in", (-0.05, 0), (0, H), "+x", [U, 0.0])
     b = FluidBuilder(2, DX, Fluid(rho0=1000.0, c0=10.0))
     b.add_fluid(Box((0, 0), (LX, H)))
-    b.add_inflow("in", (-0.04, 0), (0, H), "+x", lambda X, t: np.zeros((len(X), 3)))
+    b.add_inflow("in", (-0.05, 0), (0, H), "+x", lambda X, t: np.zeros((len(X), 3)))
     with pytest.raises(InputError, match="finite velocities of shape"):
         b.build()
 
@@ -197,7 +197,7 @@ def test_the_case_file_builds_its_buffers_and_its_series_counts_the_mass(tmp_pat
     case = Case.from_dict(d)
     m = case.build()
     assert [b.name for b in m.open_boundaries] == ["inlet", "outlet"]
-    assert np.sum(m.zone_init == 1) == np.sum(m.zone_init == 2) == 4 * 20
+    assert np.sum(m.zone_init == 1) == np.sum(m.zone_init == 2) == 5 * 20
     run_case(case, str(tmp_path), quiet=True)
     rows = (tmp_path / "series.csv").read_text().splitlines()
     assert rows[0].endswith("net_mass_in_inlet_kg,net_mass_in_outlet_kg")
@@ -231,7 +231,7 @@ def test_a_coupled_run_takes_open_boundaries_and_the_flow_drags_a_clamped_post()
     rubber = ElasticSolid(E=1e6, nu=0.3, rho=1000.0, name="rubber")
     sb = ModelBuilder(2, DX).add_body("post", post, rubber)
     sb.add(fixed(box_region("base", (0.1, 0.0), (0.12, DX)), 2))
-    sim = CoupledSimulation(sb.build(), b.build(FluidOptions()), log=None)
+    sim = CoupledSimulation(sb.build(), b.build(coupled=True), log=None)
     m0 = float(np.sum(sim.fstate.mass[: sim.fstate.n_fluid][sim.fstate.zone == 0]))
     sim.run(steps=150)
     fs = sim.fstate
@@ -264,14 +264,17 @@ def test_wall_forces_are_the_reaction_of_the_wall_terms_on_the_fluid():
 
 def test_a_hydrostatic_column_presses_on_its_floor_and_sides_as_rho_g_h_says():
     rho, g, H, L = 1000.0, 9.81, 0.1, 0.1
-    side_err = []
+    side_err, h = [], []
     for dx in (0.01, 0.005):
-        f = _tank(dx).wall_forces()
+        sim = _tank(dx)
+        f = sim.wall_forces()
+        h.append(sim.model.h)
         assert f["bottom"][1] == pytest.approx(-rho * g * H * L, rel=0.01)  # the weight
         assert f["xmin"][0] == pytest.approx(-f["xmax"][0], rel=1e-12)
         side_err.append(abs(f["xmax"][0] / (0.5 * rho * g * H * H) - 1.0))
-    # the side force's error is the free surface's cut kernel: first order in dx / H
-    assert side_err[1] < 0.65 * side_err[0] and side_err[1] < 0.04
+    # the side force's error is the free surface's cut kernel: first order in h / H (measured
+    # 0.44 h / H at h = 1.5 dx and at 2 dx)
+    assert side_err[1] < 0.65 * side_err[0] and side_err[1] < 0.5 * h[1] / H
 
 
 def test_a_probe_reads_the_hydrostatic_pressure():

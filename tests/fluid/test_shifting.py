@@ -105,9 +105,15 @@ def test_frames_carry_the_free_surface_with_shifting_only():
     sim.run(steps=3)
     x, fields = fluid_frame(sim.model, sim.state)
     dx = sim.model.dx
-    edge = np.minimum.reduce([x[:, 0], x[:, 1], 1 - x[:, 0], 1 - x[:, 1]]) < 0.6 * dx
+
+    def edge_dist(x):
+        return np.minimum.reduce([x[:, 0], x[:, 1], 1 - x[:, 0], 1 - x[:, 1]])
+
+    edge = edge_dist(x) < 0.6 * dx
     assert np.all(fields["free_surface"][edge] == 1)  # in builder order, like the positions
-    assert fields["free_surface"].sum() < 0.5 * x.shape[0]
+    # the flag marks the cut kernels only: none where the support (2h) is full
+    deep = edge_dist(x) > 2.0 * sim.model.h
+    assert deep.sum() > 0 and not np.any(fields["free_surface"][deep] == 1)
     sim = _box(12, periodic=False, shift=0.0)
     sim.run(steps=3)
     assert "free_surface" not in fluid_frame(sim.model, sim.state)[1]

@@ -33,7 +33,8 @@ def small_vessel(method="wall", p0=1e6, velocity=None, plane="strain", shift=0.0
     fb = FluidBuilder(2, DX, WATER)
     fb.add_fluid(disk, velocity=velocity, pressure=lambda x: np.full(len(x), p0), mass_at="initial")
     fluid = fb.build(
-        FluidOptions(wall="adami" if method == "wall" else "lennard_jones", shift=shift)
+        FluidOptions(wall="adami" if method == "wall" else "lennard_jones", shift=shift),
+        coupled=True,
     )
     opts = CouplingOptions(method=method, container=Disk((0, 0), ring.outer), **kw)
     return CoupledSimulation(solid, fluid, opts, log=None)
@@ -72,7 +73,7 @@ def _right_half_force(n_in: int, p0: float) -> float:
     solid = ring_builder("strain", DX, n_in, N_WALL, layout="lattice").build()
     fb = FluidBuilder(2, DX, WATER)
     fb.add_fluid(disk, pressure=lambda x: np.full(len(x), p0), mass_at="initial")
-    sim = CoupledSimulation(solid, fb.build(), log=None)
+    sim = CoupledSimulation(solid, fb.build(coupled=True), log=None)
     right = solid.X[:, 0] > 0
     assert np.all(np.abs(sim.f_solid.sum(axis=0)) < 1e-9 * p0 * n_in * DX)
     return float(np.sum(sim.f_solid[right, 0]))
@@ -94,7 +95,7 @@ def test_substeps_and_the_printed_steps():
     disk, ring = paper_vessel(DX, N_IN, N_WALL)
     solid = ring_builder("strain", DX, N_IN, N_WALL, layout="lattice").build()
     fb = FluidBuilder(2, DX, WATER).add_fluid(disk)
-    sim = CoupledSimulation(solid, fb.build(), log=lines.append)
+    sim = CoupledSimulation(solid, fb.build(coupled=True), log=lines.append)
     assert sim.substeps == math.ceil(sim.dt / sim.dt_solid_max)
     assert sim.dt / sim.substeps <= sim.dt_solid_max
     assert sim.substeps >= 4  # steel's P-wave is 4x water's sound speed
@@ -206,7 +207,7 @@ def test_fluid_outside_the_vessel_is_a_leak():
 def test_bad_input_is_refused_with_the_field_named():
     disk, ring = paper_vessel(DX, N_IN, N_WALL)
     solid = ring_builder("strain", DX, N_IN, N_WALL, layout="lattice").build()
-    fluid = FluidBuilder(2, DX, WATER).add_fluid(disk).build()
+    fluid = FluidBuilder(2, DX, WATER).add_fluid(disk).build(coupled=True)
     with pytest.raises(InputError, match="coupling.method"):
         CouplingOptions(method="glue")
     with pytest.raises(InputError, match="coupling.substeps"):
@@ -217,10 +218,16 @@ def test_bad_input_is_refused_with_the_field_named():
         CoupledSimulation(solid, fluid, dt=1.0, log=None)
     walled = FluidBuilder(2, DX, WATER).add_fluid(disk).add_wall("box", lf.Box((1, 1), (2, 2)))
     with pytest.raises(InputError, match="coupling.method"):
-        CoupledSimulation(solid, walled.build(), CouplingOptions(method="repulsive"), log=None)
-    overlapping = FluidBuilder(2, DX, WATER).add_fluid(Disk((0, 0), ring.outer)).build()
+        CoupledSimulation(solid, walled.build(coupled=True), CouplingOptions(method="repulsive"),
+                          log=None)  # fmt: skip
+    overlapping = FluidBuilder(2, DX, WATER).add_fluid(Disk((0, 0), ring.outer)).build(coupled=True)
     with pytest.raises(InputError, match="fluid"):
         CoupledSimulation(solid, overlapping, log=None)
+    # a 2-D fluid built with the fluid-only default h (2 dx) is not coupled unasked
+    with pytest.raises(InputError, match="fluid.h_dx.*coupled=True"):
+        CoupledSimulation(solid, FluidBuilder(2, DX, WATER).add_fluid(disk).build(), log=None)
+    explicit = FluidBuilder(2, DX, WATER).add_fluid(disk).build(FluidOptions(h_dx=2.0))
+    assert CoupledSimulation(solid, explicit, log=None).fluid.h == pytest.approx(2.0 * DX)
 
 
 @pytest.mark.parametrize("method", ["wall", "repulsive"])

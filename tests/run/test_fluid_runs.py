@@ -88,9 +88,9 @@ def test_cli_run_fluid_case_and_a_garbage_restart_is_a_clear_error(tmp_path):
 def test_info_on_a_fluid_case():
     res = CliRunner().invoke(main, ["info", str(CASES_DIR / "poiseuille.toml")])
     assert res.exit_code == 0, res.output
-    assert "800 fluid + 120 wall particles" in res.output
-    # the viscous limit 0.125 h^2 / nu bounds the step here (h = 1.5 dx)
-    h = 1.5 * 2.5e-5
+    assert "800 fluid + 160 wall particles" in res.output  # tank walls 2h = 4 layers deep
+    # the viscous limit 0.125 h^2 / nu bounds the step here (h = 2 dx)
+    h = 2.0 * 2.5e-5
     assert f"viscous {0.125 * h * h / 1e-6:.4g} s" in res.output
     assert "laminar" in res.output and "periodic along axes [0]" in res.output
     steps = math.ceil(1.0 / (0.125 * h * h / 1e-6))

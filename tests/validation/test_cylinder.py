@@ -19,7 +19,7 @@ def test_the_peak_frequency_is_the_spectral_peak_of_a_noisy_sine():
 def test_the_cylinder_case_scales_its_buffers_with_dx(dx):
     model = cylinder_case(dx, u_m=1.5, c0=20.0).build()
     inflow, outflow = model.open_boundaries
-    assert inflow.layers == outflow.layers == 4  # 2h + skin h / 2 = 3.19 dx -> 4 layers
+    assert inflow.layers == outflow.layers == 5  # 2h + skin h / 2 = 4.25 dx -> 5 layers
     assert inflow.plane == 0.0 and outflow.plane == 2.2
     v = inflow.prescribed_velocity(np.array([[-dx, 0.205]]), 3.0)
     assert v[0, 0] == pytest.approx(1.5 * 4 * 0.205 * (0.41 - 0.205) / 0.41**2)  # peak 1.5

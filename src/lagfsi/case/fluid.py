@@ -293,9 +293,9 @@ class FluidCase(Case):
         )
         return lambda X: interpolate(pts, vals, X)
 
-    def build(self) -> FluidModel:
+    def build(self, coupled: bool = False) -> FluidModel:
         """The FluidModel this case describes."""
-        return self.builder().build(self.spec.fluid)
+        return self.builder().build(self.spec.fluid, coupled)
 
     def simulation(self, log: Callable[[str], None] | None = None) -> FluidSimulation:
         """The model and its FluidSimulation with the case's time step."""

@@ -108,7 +108,7 @@ class FSICase(Case):
     def build(self, log: Callable[[str], None] | None = None) -> CoupledSimulation:
         """The :class:`~lagfsi.fsi.CoupledSimulation` this case describes."""
         solid = self.solid_case.build()
-        fluid = self.fluid_case.build()
+        fluid = self.fluid_case.build(coupled=True)
         return CoupledSimulation(
             solid, fluid, self.spec.coupling, dt=self.spec.simulation.dt, log=log
         )

@@ -221,12 +221,15 @@ class FluidBuilder:
                     out.append((f"{tag}{names[a]}{side}", Box(tuple(wlo), tuple(whi)), None))
         return out
 
-    def build(self, options: FluidOptions | None = None) -> FluidModel:
+    def build(self, options: FluidOptions | None = None, coupled: bool = False) -> FluidModel:
+        """The model; ``coupled``: for a :class:`~lagfsi.fsi.CoupledSimulation` (an unset
+        ``options.h_dx`` then takes the coupled default, :data:`~.options.COUPLED_H_DX`)."""
         opts = options or FluidOptions()
         if not self.fluid_parts:
             raise InputError("fluid", [], "at least one add_fluid")
-        h = opts.h_dx * self.dx
-        depth = min_layers(opts.h_dx, opts.skin) * self.dx
+        h_dx = opts.h_ratio(self.dim, coupled)
+        h = h_dx * self.dx
+        depth = min_layers(h_dx, opts.skin) * self.dx
         boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p)
                       for n, i, lo, hi, d, v, p in self.open]  # fmt: skip
         parts = list(self.fluid_parts)
@@ -237,7 +240,7 @@ class FluidBuilder:
             rho = np.full(pts.shape[0], self.fluid.rho0)
             parts.append((pts, vel, rho, rho * self.dx**self.dim))
             zone.append(np.full(pts.shape[0], k + 1, np.int8))
-        walls = list(self.walls) + self.tank_walls(int(math.ceil(2.0 * opts.h_dx - 1e-9)))
+        walls = list(self.walls) + self.tank_walls(int(math.ceil(2.0 * h_dx - 1e-9)))
         xf = np.concatenate([f[0] for f in parts])
         vf = np.concatenate([f[1] for f in parts])
         rf = np.concatenate([f[2] for f in parts])

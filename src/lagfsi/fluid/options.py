@@ -3,9 +3,21 @@ the equations are in :mod:`lagfsi.fluid.sph`).
 
 Why the defaults:
 
-- ``h_dx = 1.5``: the Wendland C2 gradient's moment sum_j V_j x_ji (x) grad_i W_ij, which a
-  hydrostatic column needs to be the identity, is 1 - 2.6e-3 on the lattice at h = 1.5 dx but
-  1 - 2.6e-2 at 1.3 dx (a 2.6 % pressure error); the cubic spline gives 1 + 1.0e-2 at 1.3 dx.
+- ``h_dx`` unset: 2.0 in 2-D, 1.45 in 3-D (:data:`DEFAULT_H_DX`). Under a positive pressure the
+  pressure term moves particles down the gradient of sum_j W_ij, and the square (cubic) lattice
+  on which walls and fluid start is a saddle of that sum for most h: a shear-like lattice mode
+  grows at sigma = sqrt(2 (p/rho) |lambda|) / dx (:mod:`lagfsi.fluid.lattice`). For Wendland C2
+  the lattice is stable for h in [1.98, 2.01] dx in 2-D and [1.39, 1.46] dx in 3-D; 1.5 dx is
+  not (2-D and 3-D), and in a shallow still tank the fluid's kinetic energy grew tenfold in a
+  second from that release (docs/design-notes.md). Within those windows the lattice's gradient
+  moment sum_j V_j x_ji (x) grad_i W_ij, which a hydrostatic column needs to be the identity, is
+  1 - 8e-4 (2-D, 2.0 dx) and 1 - 2.6e-3 (3-D, 1.45 dx); the cubic spline gives 1 + 1.0e-2 at
+  1.3 dx.
+  A fluid coupled to a solid keeps 1.5 dx in 2-D (:data:`COUPLED_H_DX`): at 2 dx the paper's
+  vessel at 10 MPa lets water into the ring's staircase of particles (the Wendland gradient
+  vanishes at r = 0, so a close pair pushes less the wider the kernel), and a 4-across rubber
+  post in a channel lets it in at step 46; its pools and jets are off the lattice within
+  moments anyway.
 - ``wall_guard`` on: the extrapolated Adami wall pressure alone does not stop a particle that
   sinks into a gap of the wall lattice (measured on the elastic gate's pool at the far end wall,
   docs/validation.md §8); in a settled tank no particle comes that close, so the run is bit for
@@ -28,6 +40,10 @@ Diffusion = Literal["antuono", "molteni"]
 Viscosity = Literal["artificial", "laminar", "both"]
 Wall = Literal["adami", "lennard_jones"]
 WallViscosity = Literal["no_slip", "free_slip"]
+#: h / dx when ``FluidOptions.h_dx`` is unset, by dimension (module docstring).
+DEFAULT_H_DX = {2: 2.0, 3: 1.45}
+#: The same for a fluid coupled to a solid (module docstring: at 2 dx water gets into the solid).
+COUPLED_H_DX = {2: 1.5, 3: 1.45}
 DENSITY_KINDS = typing.get_args(Density)
 DIFFUSION_KINDS = typing.get_args(Diffusion)
 VISCOSITY_KINDS = typing.get_args(Viscosity)
@@ -44,8 +60,12 @@ class FluidOptions(Options):
     kernel: KernelName = option(
         "wendland_c2", "smoothing kernel: 'wendland_c2' or 'cubic_spline' (the paper's eq. 4)"
     )
-    h_dx: float = option(
-        1.5, "smoothing length h / dx (support 2h)", unit="dx", range=Range(0.9, 2.5)
+    h_dx: float | None = option(
+        None,
+        "smoothing length h / dx (support 2h); unset: 2.0 in 2-D (1.5 coupled to a solid), "
+        "1.45 in 3-D, where the initial lattice is stable under pressure (lagfsi.fluid.lattice)",
+        unit="dx",
+        range=Range(0.9, 2.5),
     )
     density: Density = option("continuity", "density by the continuity equation or by summation")
     delta: float = option(
@@ -99,6 +119,13 @@ class FluidOptions(Options):
         unit="h",
         range=Range(0.0, 1.0),
     )
+
+    def h_ratio(self, dim: int, coupled: bool = False) -> float:
+        """h / dx in ``dim`` dimensions: ``h_dx``, or when unset :data:`DEFAULT_H_DX`
+        (:data:`COUPLED_H_DX` for a fluid ``coupled`` to a solid)."""
+        if self.h_dx is not None:
+            return self.h_dx
+        return (COUPLED_H_DX if coupled else DEFAULT_H_DX)[dim]
 
     @property
     def kernel_kind(self) -> int:

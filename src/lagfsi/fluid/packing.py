@@ -35,6 +35,7 @@ import numpy as np
 
 from ..core import KERNELS, kernel_grad_factor, kernel_sigma, neighbor_csr, row_point
 from ..errors import InputError, check_positive
+from .options import DEFAULT_H_DX
 
 Array = np.ndarray
 
@@ -116,7 +117,7 @@ def pack_fluid_points(
     dx: float,
     wall_points: Array | None = None,
     wall_volume: Array | None = None,
-    h_dx: float = 1.5,
+    h_dx: float | None = None,
     kernel: str = "wendland_c2",
     tol: float = 2e-4,
     max_iter: int = 5000,
@@ -126,7 +127,7 @@ def pack_fluid_points(
     """Shift fluid ``points`` (n, dim) [m] with volumes ``volume`` (n,) [m^dim] until
     max |g_i| h <= ``tol`` (module docstring), the ``wall_points`` (n_w, dim) with
     ``wall_volume`` (n_w,) held. ``dx`` [m] the spacing, h = ``h_dx`` dx and ``kernel`` those of
-    the run's :class:`~lagfsi.fluid.FluidOptions`. ``beta``: the shift per iteration over
+    the run's :class:`~lagfsi.fluid.FluidOptions` (``h_dx`` unset: its default for ``dim``). ``beta``: the shift per iteration over
     h^2 |g|; each shift at most ``max_shift`` dx. Returns a :class:`Packing` (not converged after
     ``max_iter`` iterations: the caller decides)."""
     x = _points("packing.points", points).copy()
@@ -138,7 +139,7 @@ def pack_fluid_points(
         xw = _points("packing.wall_points", wall_points, dim)
         vw = _volumes("packing.wall_volume", wall_volume, xw.shape[0])
     dx = check_positive("packing.dx", dx)
-    h = check_positive("packing.h_dx", h_dx) * dx
+    h = check_positive("packing.h_dx", DEFAULT_H_DX[dim] if h_dx is None else h_dx) * dx
     if kernel not in KERNELS:
         raise InputError("packing.kernel", kernel, f"one of {list(KERNELS)}")
     tol = check_positive("packing.tol", tol)

@@ -143,6 +143,14 @@ class CoupledSimulation(Stepper):
             raise InputError("solid.dim", solid.dim, f"the fluid's dimension {fluid.dim}")
         if abs(solid.dx - fluid.dx) > 1e-9 * fluid.dx:
             raise InputError("solid.dx", solid.dx, f"the fluid's particle spacing {fluid.dx} m")
+        h_coupled = fluid.options.h_ratio(fluid.dim, coupled=True) * fluid.dx
+        if abs(fluid.h - h_coupled) > 1e-9 * fluid.h:
+            raise InputError(
+                "fluid.h_dx",
+                f"unset (h = {fluid.h / fluid.dx:g} dx, the fluid-only default)",
+                f"a fluid built for coupling, FluidBuilder.build(options, coupled=True) "
+                f"(h = {h_coupled / fluid.dx:g} dx), or h_dx set in its FluidOptions",
+            )
         if o.method == "repulsive" and fluid.walls_in_sph and fluid.n_wall:
             raise InputError(
                 "coupling.method",

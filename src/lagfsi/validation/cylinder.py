@@ -50,7 +50,7 @@ def cylinder_case(dx: float | None = None, u_m: float = 0.3, c0: float | None = 
     if c0 is not None:
         d["liquid"]["c0"] = c0
     opts = FluidOptions(**d["fluid"])
-    depth = min_layers(opts.h_dx, opts.skin) * dx
+    depth = min_layers(opts.h_ratio(2), opts.skin) * dx
     d["inflow"][0]["lower"][0] = -depth
     d["outflow"][0]["upper"][0] = 2.2 + depth
     expr = d["inflow"][0]["velocity_field"][0]

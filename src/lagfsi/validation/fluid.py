@@ -254,7 +254,7 @@ def poiseuille_run(n: int = 40, t_end: float = 1.0, options: FluidOptions | None
         d["fluid"] = dict(vars(options))
     opts = FluidOptions(**d["fluid"])
     # the periodic length holds at least 3 search radii (neighbor_csr_periodic)
-    nx = max(n // 2, int(math.ceil(3 * (2 * opts.h_dx * (1 + 0.5 * opts.skin)) + 1)))
+    nx = max(n // 2, int(math.ceil(3 * (2 * opts.h_ratio(2) * (1 + 0.5 * opts.skin)) + 1)))
     Lx = nx * dx
     d["simulation"].update(dx=dx, gravity=[F, 0.0])
     d["liquid"].update(c0=c0, nu=nu)

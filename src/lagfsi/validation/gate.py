@@ -171,7 +171,7 @@ def gate_models(
     )
     fb.add_tank((0.0, 0.0), (GATE_X + GATE_THICKNESS + DOWNSTREAM, WALL_TOP))
     fb.add_wall("holder", Box((GATE_X, y_top), (GATE_X + GATE_THICKNESS, WALL_TOP)))
-    return solid, fb.build(fluid_options or gate_fluid_options())
+    return solid, fb.build(fluid_options or gate_fluid_options(), coupled=True)
 
 
 def build_gate(dx: float = FULL_DX, c0: float = C0, log=None, **models) -> CoupledSimulation:

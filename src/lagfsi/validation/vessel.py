@@ -93,7 +93,7 @@ def build_vessel(
     fb.add_fluid_points(
         water_x, water_volume, pressure=lambda x: np.full(len(x), p0), mass_at="initial"
     )
-    fluid = fb.build(options)  # no fixed walls: the ring is the only wall
+    fluid = fb.build(options, coupled=True)  # no fixed walls: the ring is the only wall
     options = CouplingOptions(method=method, container=Disk(ring.centre, ring.outer))
     return CoupledSimulation(solid, fluid, options, log=log)
 
@@ -107,7 +107,7 @@ def pack_water(
     volume = np.full(n, math.pi * a * a / n)
     packed = pack_fluid_points(
         pts["water_x"], volume, dx, pts["ring_x"], pts["ring_volume"],
-        h_dx=options.h_dx, kernel=options.kernel, tol=PACKING_TOL,
+        h_dx=options.h_ratio(2, coupled=True), kernel=options.kernel, tol=PACKING_TOL,
     )  # fmt: skip
     if not packed.converged:
         raise RuntimeError(
