@@ -253,6 +253,40 @@ def test_find_leaks_depth():
     assert idx.tolist() == [1, 2, 3]
 
 
+def test_a_notch_of_a_staircase_wall_is_not_a_leak():
+    """A disk of wall particles on the lattice is a staircase: a particle pressed into one of
+    its notches is inside the disk by 0.45 dx but in no wall particle's cell, 0.71 dx from the
+    nearest ones (the 2D-2 cylinder at h = 2 dx); one that has passed a wall particle's centre
+    is a leak. Brute force: a point is in a cell when it is within dx/2 of its centre in every
+    axis."""
+    dx, c = 0.01, np.array([0.2, 0.2])
+    b = FluidBuilder(2, dx, FLUID)
+    b.add_fluid(Box((0.0, 0.0), (0.1, 0.1)))
+    b.add_wall("cylinder", Disk(tuple(c), 0.05))
+    model = b.build(FluidOptions(), coupled=False)
+    W = model.wall_x
+    notch = np.array([0.179439, 0.159434])  # where the 2D-2 run stopped: 0.45 dx inside
+    assert np.linalg.norm(notch - c) < 0.05 - 0.4 * dx
+    assert np.min(np.linalg.norm(W - notch, axis=1)) > 0.7 * dx
+    deep = W[np.argmin(np.linalg.norm(W - c - [0.0, -0.03], axis=1))]  # a wall particle
+    pts = np.array([notch, deep, deep + [0.3 * dx, 0.0]])
+    shapes = model.wall_shapes
+    assert find_leaks(pts, shapes, 0.5 * dx)[0].tolist() == [0, 1, 2]  # the shape alone
+    assert find_leaks(pts, shapes, 0.5 * dx, W, dx)[0].tolist() == [1, 2]
+    in_cells = [np.any(np.all(np.abs(W - q) <= 0.5 * dx, axis=1)) for q in pts]
+    assert in_cells == [False, True, True]
+
+
+def test_leak_cells_wrap_across_a_periodic_axis():
+    shapes = [Box((-0.1, -0.03), (1.1, 0.0))]
+    W = np.array([[0.005, -0.005], [0.995, -0.005]])  # the floor's two end cells, period 1 m
+    period = np.array([1.0, 0.0])
+    pts = np.array([[0.0002, -0.005], [0.9998, -0.005]])
+    got = find_leaks(pts, shapes, 0.004, W, 0.01, period)[0]
+    assert got.tolist() == [0, 1]
+    assert find_leaks(pts, shapes, 0.004, W, 0.01)[0].tolist() == []  # no wrap: outside
+
+
 # --- periodic neighbours ------------------------------------------------------------------------
 
 

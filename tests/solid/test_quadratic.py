@@ -63,6 +63,31 @@ def test_the_force_is_minus_the_gradient_of_the_energy(dim, strain):
     assert abs(dW + np.sum(f * v)) <= 1e-6 * abs(dW)
 
 
+@pytest.mark.parametrize("viscous", [False, True])
+@pytest.mark.parametrize("svk", [True, False])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_the_scalar_stress_kernels_match_the_generic_one(dim, svk, viscous):
+    """The kernels written in scalars (lagfsi.solid.quadratic_stress) against the generic one
+    with the small matrices in arrays, at finite strain, with a ghost row (Eh = 0)."""
+    from lagfsi.solid.quadratic import _stress_kernels
+
+    rng = np.random.default_rng(dim + 2 * svk + 4 * viscous)
+    n, nq = 50, 5 if dim == 2 else 9
+    D = 0.05 * rng.standard_normal((n, dim, nq))
+    D[:, :, dim:] *= 20.0  # second gradients [1/m] of a member a few cm thick
+    Minv = rng.standard_normal((n, nq, nq))
+    lam, G = rng.uniform(1e9, 1e11, n), rng.uniform(1e9, 1e11, n)
+    size, Eh = rng.uniform(1e-3, 1e-2, n), rng.uniform(1e10, 2e11, n)
+    Eh[7] = 0.0
+    Pextra = 1e8 * rng.standard_normal((n, dim, dim)) if viscous else np.zeros((0, dim, dim))
+    Z = {}
+    for scalar in (True, False):
+        Z[scalar] = np.full((n, dim, nq), np.nan)
+        _stress_kernels(dim, svk, scalar)[0](D, Minv, lam, G, size, 0.5, Eh, Pextra, Z[scalar])
+    assert np.all(Z[True][7] == 0.0)
+    assert np.abs(Z[True] - Z[False]).max() <= 1e-13 * np.abs(Z[False]).max()
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 def test_momentum_is_conserved_and_rotations_store_no_energy(dim):
     model = block(dim, 5, options=ORDER2)

@@ -23,6 +23,7 @@ from .step import (
     fluid_state_problem,
     fluid_step,
     kick_drift,
+    leaked,
     predict,
     time_step_limits,
 )
@@ -32,6 +33,6 @@ __all__ = [
     "WATER", "Fluid", "FluidBuilder", "FluidModel", "FluidState", "FluidOptions",
     "gradient_moment", "pack_fluid_points", "SURFACE_LAMBDA", "shift_particles", "FluidSimulation", "ETA2_ARTIFICIAL",
     "ETA2_LAMINAR", "VerletList", "check_leaks", "correct", "fluid_rates",
-    "fluid_state_problem", "fluid_step", "kick_drift", "predict", "time_step_limits",
+    "fluid_state_problem", "fluid_step", "kick_drift", "leaked", "predict", "time_step_limits",
     "find_leaks", "guard_reaction", "wall_forces", "wall_reaction", "OpenBoundary", "classify", "hold", "impose", "min_layers",
 ]  # fmt: skip

@@ -112,12 +112,21 @@ def _cell_order(xf: Array, x_all: Array, cell: float) -> Array:
     return np.argsort(key, kind="stable")
 
 
+def leaked(model: FluidModel, state: FluidState) -> tuple[Array, Array]:
+    """The fluid rows more than dx/2 inside a wall, and each one's wall index (k,), (k,)
+    (:func:`~lagfsi.fluid.walls.find_leaks`, the walls' shapes and their particles' cells)."""
+    if not model.wall_shapes:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    nf = state.n_fluid
+    wall_x = state.x[nf : state.x.shape[0] - model.n_solid_wall]
+    return find_leaks(state.x[:nf], model.wall_shapes, 0.5 * model.dx, wall_x, model.dx,
+                      model.period)  # fmt: skip
+
+
 def check_leaks(model: FluidModel, state: FluidState) -> None:
     """Raise SimulationError naming where and when if a fluid particle is more than dx/2 inside a
-    wall (see :func:`~lagfsi.fluid.walls.find_leaks`)."""
-    if not model.wall_shapes:
-        return
-    idx, which = find_leaks(state.x[: state.n_fluid], model.wall_shapes, 0.5 * model.dx)
+    wall (:func:`leaked`)."""
+    idx, which = leaked(model, state)
     if idx.size:
         i = int(idx[0])
         raise SimulationError(

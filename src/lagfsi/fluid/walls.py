@@ -43,7 +43,8 @@ explicit limit of 2 for the up to 2^(dim-1) contacts of a gap. The damping term 
 critical) acts on approach only.
 
 **Leaks**: a fluid particle deeper than dx/2 inside the material of the walls (past the first
-layer of wall particles) has crossed the wall. :func:`find_leaks` lists them; the simulation
+layer of wall particles: inside the walls' shapes and their particles' cells) has crossed the
+wall. :func:`find_leaks` lists them; the simulation
 stops on the first one.
 """
 
@@ -256,14 +257,19 @@ def guard_reaction(nf, first, x, v, m, offsets, indices, period, r_guard, omega,
             out[w, 2] += f2
 
 
-def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array, Array]:
+def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0, wall_x: Array | None = None,
+               dx: float = 0.0, period: Array | None = None) -> tuple[Array, Array]:  # fmt: skip
     """Fluid particles that have crossed into a wall: (particle indices (k,), shape index (k,)).
 
     ``x_fluid`` (n, dim) [m]; ``shapes`` the walls' geometry shapes (``contains``). A particle
     counts when it, and the 2 dim points ``depth`` [m] away from it along each axis, all lie in
-    the walls' material (the union of the shapes): it is at least ``depth`` past a wall face.
-    With ``depth`` = dx/2 that is past the first layer of wall-particle centres, where no
-    fluid particle sits in a sound run (an impact may push one closer to a face than dx/2).
+    the walls' material: it is at least ``depth`` past a wall face. With ``depth`` = dx/2 that
+    is past the first layer of wall-particle centres, where no fluid particle sits in a sound
+    run (an impact may push one closer to a face than dx/2). The material is the union of the
+    shapes and, if ``wall_x`` (n_wall, dim) [m] is given, also the union of the wall
+    particles' cells (cubes of side ``dx`` [m], minimum image along the axes where ``period``
+    > 0): a curved wall on the lattice is a staircase of cells, and a particle in one of its
+    notches, inside the shape but in no cell, has not crossed the particles that are the wall.
     """
     n, dim = x_fluid.shape
     hits = np.full(n, -1, np.int64)
@@ -272,7 +278,8 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array,
         hits[inside] = s
     idx = np.flatnonzero(hits >= 0)
     if depth > 0.0 and idx.size:
-        deep = np.ones(idx.size, bool)
+        deep = np.ones(idx.size, bool) if wall_x is None else _in_cells(x_fluid[idx], wall_x,
+                                                                         dx, period)  # fmt: skip
         for a in range(dim):
             for sign in (-1.0, 1.0):
                 probe = x_fluid[idx].copy()
@@ -280,9 +287,26 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0) -> tuple[Array,
                 in_any = np.zeros(idx.size, bool)
                 for shape in shapes:
                     in_any |= shape.contains(probe)
+                if wall_x is not None:
+                    in_any &= _in_cells(probe, wall_x, dx, period)
                 deep &= in_any
         idx = idx[deep]
     return idx, hits[idx]
+
+
+def _in_cells(p: Array, wall_x: Array, dx: float, period: Array | None) -> Array:
+    """(k,) bool: whether each point of ``p`` (k, dim) lies in the cell (side dx) of a wall
+    particle of ``wall_x``; brute force in chunks (called only for the few points in a wall)."""
+    out = np.zeros(p.shape[0], bool)
+    chunk = max(1, 2_000_000 // max(1, wall_x.size))
+    for s in range(0, p.shape[0], chunk):
+        d = np.abs(p[s : s + chunk, None, :] - wall_x[None, :, :])
+        if period is not None and np.any(period > 0):
+            per = period > 0
+            d[..., per] = np.minimum(d[..., per], period[per] - d[..., per])
+        # (1 + 1e-9): a point on the face between two cells is in both, whatever the rounding
+        out[s : s + chunk] = np.any(np.all(d <= 0.5 * dx * (1.0 + 1e-9), axis=2), axis=1)
+    return out
 
 
 @nb.njit(parallel=True, cache=True)

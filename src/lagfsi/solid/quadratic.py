@@ -45,6 +45,7 @@ from .correspondence import FAST, STRAIN_LINEAR
 from .fracture import stretched
 from .quadratic_fit import MAX_CONDITION, fit_inverse, n_basis, quadratic_pairs, refit_rows
 from .quadratic_fit import basis as _basis
+from .quadratic_stress import plane_stress_kernel, solid_stress_kernel
 
 __all__ = ["MAX_CONDITION", "fit_inverse", "n_basis", "quadratic_pairs", "refit_rows"]
 
@@ -92,21 +93,29 @@ def _acc3(t, a, d0, d1, d2):
 
 
 @nb.njit(cache=True, inline="always")
-def _pair2(zi, Z, j, c, d0, d1, d2):
-    """(Z_i p(X) - Z_j p(-X)) of component c, 2-D: the linear columns add, the quadratic
-    ones (even in X) subtract."""
-    return ((zi[0] + Z[j, c, 0]) * d0 + (zi[1] + Z[j, c, 1]) * d1
-            + (zi[2] - Z[j, c, 2]) * (0.5 * d0 * d0) + (zi[3] - Z[j, c, 3]) * (0.5 * d1 * d1)
-            + (zi[4] - Z[j, c, 4]) * (d0 * d1))  # fmt: skip
+def _back2(Z, j, c, d0, d1, d2):
+    """Z_j p(-X) of component c, 2-D: the linear columns change sign, the quadratic ones
+    (even in X) do not."""
+    return (-Z[j, c, 0] * d0 - Z[j, c, 1] * d1 + Z[j, c, 2] * (0.5 * d0 * d0)
+            + Z[j, c, 3] * (0.5 * d1 * d1) + Z[j, c, 4] * (d0 * d1))  # fmt: skip
 
 
 @nb.njit(cache=True, inline="always")
-def _pair3(zi, Z, j, c, d0, d1, d2):
-    """(Z_i p(X) - Z_j p(-X)) of component c, 3-D."""
-    return ((zi[0] + Z[j, c, 0]) * d0 + (zi[1] + Z[j, c, 1]) * d1 + (zi[2] + Z[j, c, 2]) * d2
-            + (zi[3] - Z[j, c, 3]) * (0.5 * d0 * d0) + (zi[4] - Z[j, c, 4]) * (0.5 * d1 * d1)
-            + (zi[5] - Z[j, c, 5]) * (0.5 * d2 * d2) + (zi[6] - Z[j, c, 6]) * (d0 * d1)
-            + (zi[7] - Z[j, c, 7]) * (d0 * d2) + (zi[8] - Z[j, c, 8]) * (d1 * d2))  # fmt: skip
+def _back3(Z, j, c, d0, d1, d2):
+    """Z_j p(-X) of component c, 3-D."""
+    return (-Z[j, c, 0] * d0 - Z[j, c, 1] * d1 - Z[j, c, 2] * d2
+            + Z[j, c, 3] * (0.5 * d0 * d0) + Z[j, c, 4] * (0.5 * d1 * d1)
+            + Z[j, c, 5] * (0.5 * d2 * d2) + Z[j, c, 6] * (d0 * d1) + Z[j, c, 7] * (d0 * d2)
+            + Z[j, c, 8] * (d1 * d2))  # fmt: skip
+
+
+@nb.njit(cache=True, inline="always")
+def _dot(z, m):
+    """z . m of two nq-tuples."""
+    s = 0.0
+    for a in range(len(z)):
+        s += z[a] * m[a]
+    return s
 
 
 @nb.njit(cache=True, inline="always")
@@ -186,34 +195,36 @@ def _fit_kernel(dim: int, test: bool):
 def _kernels(dim: int):
     """The fit (without the stretch test) and the forces' bond kernel compiled for ``dim``:
     a row's sums are tuples of scalars (kept in registers), the basis written out per
-    dimension (_acc2/3, _pair2/3)."""
+    dimension (_acc2/3, _back2/3); the forces sum Z_i p(X_ij) as Z_i (sum_j w_ij p(X_ij))."""
     three = dim == 3
-    pair, row = (_pair3, _row3) if three else (_pair2, _row2)
+    back, row, acc = (_back3, _row3, _acc3) if three else (_back2, _row2, _acc2)
+    zero = (0.0,) * n_basis(dim)
 
     @nb.njit(parallel=True, cache=True, fastmath=set(FAST))
     def forces_kernel(X, u, volume, offsets, indices, Z, Eh, alpha, f):
         for i in nb.prange(X.shape[0]):
             xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
             ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
-            z0, z1 = row(Z, i, 0), row(Z, i, 1)
-            z2 = row(Z, i, 2) if three else z0
-            vi, ei = volume[i], Eh[i]
+            ei = Eh[i]
             f0 = f1 = f2 = 0.0
+            mom = zero  # sum_j w'_ij p(X_ij): Z_i's terms summed once, after the loop
             for k in range(offsets[i], offsets[i + 1]):
                 j = indices[k]
                 d0 = X[j, 0] - xi0
                 d1 = X[j, 1] - xi1
                 d2 = X[j, 2] - xi2 if three else 0.0
-                vw = vi * volume[j] / (d0 * d0 + d1 * d1 + d2 * d2)
+                w = volume[j] / (d0 * d0 + d1 * d1 + d2 * d2)
+                mom = acc(mom, w, d0, d1, d2)
                 hg = 0.5 * alpha * (ei + Eh[j])
-                f0 += vw * (hg * (u[j, 0] - ui0) + pair(z0, Z, j, 0, d0, d1, d2))
-                f1 += vw * (hg * (u[j, 1] - ui1) + pair(z1, Z, j, 1, d0, d1, d2))
+                f0 += w * (hg * (u[j, 0] - ui0) - back(Z, j, 0, d0, d1, d2))
+                f1 += w * (hg * (u[j, 1] - ui1) - back(Z, j, 1, d0, d1, d2))
                 if three:
-                    f2 += vw * (hg * (u[j, 2] - ui2) + pair(z2, Z, j, 2, d0, d1, d2))
-            f[i, 0] = f0
-            f[i, 1] = f1
+                    f2 += w * (hg * (u[j, 2] - ui2) - back(Z, j, 2, d0, d1, d2))
+            vi = volume[i]
+            f[i, 0] = vi * (f0 + _dot(row(Z, i, 0), mom))
+            f[i, 1] = vi * (f1 + _dot(row(Z, i, 1), mom))
             if three:
-                f[i, 2] = f2
+                f[i, 2] = vi * (f2 + _dot(row(Z, i, 2), mom))
 
     return _fit_kernel(dim, False), forces_kernel
 
@@ -238,9 +249,11 @@ def energies(X, u, volume, offsets, indices, D, lam, G, size, strain, alpha, Eh,
 
 
 @functools.cache
-def _stress_kernels(dim: int, svk: bool):
+def _stress_kernels(dim: int, svk: bool, scalar: bool = True):
     """The per-particle stress and energy kernels for ``dim`` and the stress law (St
-    Venant-Kirchhoff if ``svk``, else linear), with constant loop bounds."""
+    Venant-Kirchhoff if ``svk``, else linear), with constant loop bounds; ``scalar`` False:
+    the generic stress kernel (small matrices in scratch arrays), which the kernels written
+    in scalars (:mod:`lagfsi.solid.quadratic_stress`, faster) are tested against."""
     NQ = n_basis(dim)
     # COL[a, b]: the column of D holding u_k,ab
     COL = np.zeros((dim, dim), np.int64)
@@ -371,91 +384,6 @@ def _stress_kernels(dim: int, svk: bool):
                     hg += volume[j] / r2 * e * e
             out[i] = volume[i] * (psi + 0.25 * alpha * Eh[i] * hg)
 
-    if dim == 2:
-        stress = _plane_stress_kernel(svk)
+    if scalar:
+        stress = (plane_stress_kernel if dim == 2 else solid_stress_kernel)(svk)
     return stress, energy
-
-
-@nb.njit(cache=True, inline="always")
-def _pk2_2(e00, e11, e01, lam, g):
-    """2-D S = lam tr(E) I + 2 G E as (S00, S11, S01), and psi = S:E / 2 [Pa]."""
-    lt = lam * (e00 + e11)
-    s00, s11, s01 = 2.0 * g * e00 + lt, 2.0 * g * e11 + lt, 2.0 * g * e01
-    return s00, s11, s01, 0.5 * (s00 * e00 + s11 * e11) + s01 * e01
-
-
-@functools.cache
-def _plane_stress_kernel(svk: bool):
-    """The 2-D stress kernel in scalars (the generic one's small matrices live in scratch
-    arrays): the same T = d psi / d D and Z, column order (x, y, xx, yy, xy)."""
-
-    @nb.njit(parallel=True, cache=True, fastmath=set(FAST))
-    def stress2(D, Minv, lam, G, size, alpha, Eh, Pextra, Z):
-        viscous = Pextra.shape[0] > 0
-        for i in nb.prange(D.shape[0]):
-            if Eh[i] == 0.0:
-                Z[i] = 0.0
-                continue
-            la, g, c = lam[i], G[i], size[i] ** 2 / 12.0
-            h00, h01, h10, h11 = D[i, 0, 0], D[i, 0, 1], D[i, 1, 0], D[i, 1, 1]
-            f00, f01, f10, f11 = 1.0 + h00, h01, h10, 1.0 + h11
-            if svk:
-                e00 = 0.5 * (f00 * f00 + f10 * f10 - 1.0)
-                e11 = 0.5 * (f01 * f01 + f11 * f11 - 1.0)
-                e01 = 0.5 * (f00 * f01 + f10 * f11)
-            else:
-                e00, e11, e01 = h00, h11, 0.5 * (h01 + h10)
-            s00, s11, s01, _ = _pk2_2(e00, e11, e01, la, g)
-            if svk:  # P = F S
-                t00, t01 = f00 * s00 + f01 * s01, f00 * s01 + f01 * s11
-                t10, t11 = f10 * s00 + f11 * s01, f10 * s01 + f11 * s11
-            else:
-                t00, t01, t10, t11 = s00, s01, s01, s11
-            if viscous:
-                t00 += Pextra[i, 0, 0]
-                t01 += Pextra[i, 0, 1]
-                t10 += Pextra[i, 1, 0]
-                t11 += Pextra[i, 1, 1]
-            # the cube's correction, a = x then y: G_a = [[g00, g01], [g10, g11]], G_a[k, b] = u_k,ab
-            t02 = t03 = t04 = t12 = t13 = t14 = 0.0
-            for a in range(2):
-                if a == 0:  # G_x: (u_k,xx, u_k,xy)
-                    g00, g01, g10, g11 = D[i, 0, 2], D[i, 0, 4], D[i, 1, 2], D[i, 1, 4]
-                else:  # G_y: (u_k,xy, u_k,yy)
-                    g00, g01, g10, g11 = D[i, 0, 4], D[i, 0, 3], D[i, 1, 4], D[i, 1, 3]
-                if svk:  # E'_a = sym(F^T G_a)
-                    q00 = f00 * g00 + f10 * g10
-                    q11 = f01 * g01 + f11 * g11
-                    q01 = 0.5 * (f00 * g01 + f10 * g11 + f01 * g00 + f11 * g10)
-                else:
-                    q00, q11, q01 = g00, g11, 0.5 * (g01 + g10)
-                r00, r11, r01, _ = _pk2_2(q00, q11, q01, la, g)
-                if svk:  # Pi_a = c F S'; d psi_c / dF = c G_a S'
-                    p00, p01 = c * (f00 * r00 + f01 * r01), c * (f00 * r01 + f01 * r11)
-                    p10, p11 = c * (f10 * r00 + f11 * r01), c * (f10 * r01 + f11 * r11)
-                    t00 += c * (g00 * r00 + g01 * r01)
-                    t01 += c * (g00 * r01 + g01 * r11)
-                    t10 += c * (g10 * r00 + g11 * r01)
-                    t11 += c * (g10 * r01 + g11 * r11)
-                else:
-                    p00, p01, p10, p11 = c * r00, c * r01, c * r01, c * r11
-                if a == 0:  # Pi_x[:, x] -> column xx, Pi_x[:, y] -> column xy
-                    t02 += p00
-                    t12 += p10
-                    t04 += p01
-                    t14 += p11
-                else:  # Pi_y[:, x] -> column xy, Pi_y[:, y] -> column yy
-                    t04 += p00
-                    t14 += p10
-                    t03 += p01
-                    t13 += p11
-            ha = 0.5 * alpha * Eh[i]
-            for b in range(5):
-                m0, m1, m2, m3, m4 = (Minv[i, 0, b], Minv[i, 1, b], Minv[i, 2, b],
-                                      Minv[i, 3, b], Minv[i, 4, b])  # fmt: skip
-                Z[i, 0, b] = (t00 * m0 + t01 * m1 + t02 * m2 + t03 * m3 + t04 * m4
-                              - ha * D[i, 0, b])  # fmt: skip
-                Z[i, 1, b] = (t10 * m0 + t11 * m1 + t12 * m2 + t13 * m3 + t14 * m4
-                              - ha * D[i, 1, b])  # fmt: skip
-
-    return stress2

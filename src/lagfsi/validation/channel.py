@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from ..case import Case
-from ..fluid import find_leaks
+from ..fluid import leaked
 from .cases import data as builtin_case_dict
 from .report import CaseResult
 
@@ -65,7 +65,7 @@ def poiseuille_open_run(frame_dt: float = 0.05, window=OPEN_WINDOW) -> dict:
         core &= (x[:, 0] > 0.125 * OPEN_L) & (x[:, 0] < 0.875 * OPEN_L)
         grads.append(np.polyfit(x[core, 0], p[core], 1)[0])
     y, u = np.concatenate(ys), np.concatenate(us)
-    leaks, _ = find_leaks(sim.fields()["x"], sim.model.wall_shapes, 0.5 * sim.model.dx)
+    leaks, _ = leaked(sim.model, sim.state)
     # [kg/s] net into the domain per boundary: the slope of a straight-line fit, since the
     # counts go up by whole particles, row by row, at each row's own rate
     through = np.polyfit(np.array(times), np.array(flux), 1)[0]

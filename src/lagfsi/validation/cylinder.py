@@ -34,13 +34,19 @@ D, XC, YC, H = 0.1, 0.2, 0.2, 0.41  # m
 WAKE_PROBE = (XC + 2.5 * D, YC)
 CD_2D1, CL_2D1, DP_2D1 = 5.5795, 0.010618, 0.11752
 CD_MAX_2D2, CL_MAX_2D2, ST_2D2 = 3.2362, 1.0016, 0.3
+#: 2D-2's smoothing length in dx: at D / dx = 10 the fluid default's 2 dx (D / h = 5) smooths
+#: the wake too much (St +7.1 %, mean C_D 2.15 against 3.20 at 1.5 dx; docs/validation.md §7.5)
+SHEDDING_H_DX = 1.5
 
 
 def cylinder_case(dx: float | None = None, u_m: float = 0.3, c0: float | None = None,
-                  t_end: float | None = None) -> Case:  # fmt: skip
+                  t_end: float | None = None, h_dx: float | None = None) -> Case:  # fmt: skip
     """cases/cylinder.toml at spacing ``dx`` [m] (its buffers a whole number of layers at
-    least 2h + skin h / 2 deep), inflow peak ``u_m`` [m/s], sound speed ``c0`` [m/s]."""
+    least 2h + skin h / 2 deep), inflow peak ``u_m`` [m/s], sound speed ``c0`` [m/s],
+    smoothing length ``h_dx`` (in dx; the fluid default if None)."""
     d = builtin_case_dict("cylinder")
+    if h_dx is not None:
+        d["fluid"]["h_dx"] = h_dx
     s = d["simulation"]
     if dx is not None:
         s["dx"] = dx
@@ -130,16 +136,16 @@ def cylinder(out_dir: str | None = None, dx: float | None = None) -> CaseResult:
 
 def cylinder_shedding(out_dir: str | None = None, dx: float | None = None) -> CaseResult:
     """Schäfer & Turek 2D-2 (module docstring): the Strouhal number of the lift over 5-8 s at
-    D / dx = 10 (``dx`` [m] another), C_D and C_L maxima reported; with ``out_dir`` the
-    history (cylinder_shedding.png)."""
+    D / dx = 10 (``dx`` [m] another) and h = SHEDDING_H_DX dx, C_D and C_L maxima reported;
+    with ``out_dir`` the history (cylinder_shedding.png)."""
     t0 = time.perf_counter()
-    case = cylinder_case(dx or 0.01, u_m=1.5, c0=20.0)
+    case = cylinder_case(dx or 0.01, u_m=1.5, c0=20.0, h_dx=SHEDDING_H_DX)
     window = (5.0, 8.0)
     r = cylinder_run(case, 1.5, window, 0.01)
     res = CaseResult("cylinder_shedding")
     res.parameters = {
         "dx": case.spec.simulation.dx, "D_over_dx": D / case.spec.simulation.dx, "U_m": 1.5,
-        "c0": case.spec.liquid.c0, "shift": case.spec.fluid.shift, "window_s": list(window),
+        "h_dx": SHEDDING_H_DX, "c0": case.spec.liquid.c0, "shift": case.spec.fluid.shift, "window_s": list(window),
         "steps": r["steps"], "run_s": r["wall_s"],
     }  # fmt: skip
     cd, cl = r["coef"][:, 0], r["coef"][:, 1]

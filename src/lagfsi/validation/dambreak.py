@@ -21,7 +21,7 @@ import numpy as np
 
 from ..case import Case
 from ..core import neighbor_csr
-from ..fluid import FluidOptions, FluidSimulation, find_leaks
+from ..fluid import FluidOptions, FluidSimulation, leaked
 from .cases import data as builtin_case_dict
 from .fluid import G
 from .report import CaseResult
@@ -96,7 +96,7 @@ def dambreak_run(
     if sim.state.t < T_end * t_scale:
         sim.run(t_end=T_end * t_scale, callback=record, every=10)
     wall_s = time.perf_counter() - t0
-    leaks, _ = find_leaks(sim.state.x[: model.n_fluid], model.wall_shapes, 0.5 * model.dx)
+    leaks, _ = leaked(model, sim.state)
     return {
         "model": model,
         "Z": np.array(z_at),

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..case import Case
 from ..errors import SimulationError
-from ..fluid import FluidOptions, FluidSimulation, find_leaks
+from ..fluid import FluidOptions, FluidSimulation, leaked
 from .cases import data as builtin_case_dict
 from .report import CaseResult
 
@@ -119,7 +119,7 @@ def hydrostatic_run(
 
     ke_arr = np.array(ke)
     free = ke_arr[:, 0] > settle_transits * transit
-    leaks, _ = find_leaks(f["x"], model.wall_shapes, 0.5 * model.dx)
+    leaks, _ = leaked(model, sim.state)
     return {
         "model": model,
         "steps": sim.state.step,
@@ -279,7 +279,7 @@ def poiseuille_run(n: int = 40, t_end: float = 1.0, options: FluidOptions | None
     y, u = f["x"][:, 1], f["v"][:, 0]
     u_ref = poiseuille_velocity(y, t_end)
     profiles.append((t_end, y, u))
-    leaks, _ = find_leaks(f["x"], model.wall_shapes, 0.5 * model.dx)
+    leaks, _ = leaked(model, sim.state)
     return {
         "model": model,
         "centre": centre,
