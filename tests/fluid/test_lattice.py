@@ -58,6 +58,7 @@ def test_a_stable_lattice_under_the_same_pressure_settles_where_the_old_default_
     assert grows[-1] > 1e3 * grows[0]
 
 
+@pytest.mark.slow  # 43 s; the fast tier keeps the 3-D lambda check of the defaults
 def test_the_3d_default_is_stable_where_1p5_dx_grows():
     grows = _box_kinetic_energy(1.5, dim=3, n=12, t_end=0.6)
     settles = _box_kinetic_energy(None, dim=3, n=12, t_end=0.6)
