@@ -117,9 +117,8 @@ def case_size(case: Case) -> Size:
                 if span is not None:
                     b.set_periodic(axis, span[0], span[1])
             b.add_tank(spec.tank.lower, spec.tank.upper, layers=spec.tank.layers, top=spec.tank.top)
-            walls += [
-                box for _, box, _ in b.tank_walls(math.ceil(2.0 * spec.fluid.h_ratio(dim) - 1e-9))
-            ]
+            h_dx = spec.fluid.h_ratio(dim, coupled=case.physics == "fsi")
+            walls += [box for _, box, _ in b.tank_walls(math.ceil(2.0 * h_dx - 1e-9))]
         nw = sum(count_particles(w, dx) for w in walls)
         size.counts.update(fluid=nf, wall=nw)
         size.bytes += (nf + nw) * BYTES_PER_PARTICLE[("fluid", dim)]

@@ -58,7 +58,7 @@ def describe_unbuilt(case: Case, size, memory: str) -> str:
                      "contact; the run computes it exactly)")  # fmt: skip
     if "fluid" in size.counts:
         o, q = case.spec.fluid, case.spec.liquid
-        h = o.h_ratio(s.dim) * s.dx
+        h = o.h_ratio(s.dim, coupled=case.physics == "fsi") * s.dx
         lines.append(f"fluid: c0 = {q.c0:.4g} m/s, acoustic step {o.cfl * h / q.c0:.4g} s at rest")
     rate = SOLID_UPDATES_PER_S if case.physics == "solid" else FLUID_UPDATES_PER_S
     steps = getattr(s, "steps", None)
