@@ -40,10 +40,11 @@ def test_validate_writes_the_report_its_picture_and_the_results_table(tmp_path):
     assert "1 of 1 judged quantities pass" in text and "| shear | tau |" in text
 
 
-def test_the_quick_start_is_a_few_fast_cases_and_full_is_every_case():
-    from lagfsi.validation import CASES, QUICK
+def test_the_quick_start_is_a_few_fast_cases_and_full_all_but_the_long_ones():
+    from lagfsi.validation import CASES, LONG, QUICK
 
     assert set(QUICK) < set(CASES) and len(QUICK) <= 5
+    assert set(LONG) < set(CASES) and not set(LONG) & set(QUICK)
     res = CliRunner().invoke(main, ["validate", "shear", "--full"])
     assert res.exit_code != 0 and "--full" in res.output
 

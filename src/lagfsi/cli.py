@@ -130,7 +130,10 @@ def cases(copy_to: str | None) -> None:
 @main.command()
 @click.argument("case", required=False)
 @click.option(
-    "--full", is_flag=True, help="Run the whole validation suite (about 80 minutes on 2 cores)."
+    "--full",
+    is_flag=True,
+    help="Run the whole validation suite (about 80 minutes on 2 cores) but the cases of over "
+    "an hour (Turek & Hron FSI2 and FSI3), which run by name.",
 )
 @click.option(
     "--json",
@@ -163,11 +166,13 @@ def validate(
     """Check lagfsi against analytical references and print the table.
 
     Without CASE: the quick start (a few cases, under 2 minutes on 2 cores, with a summary
-    picture in the report folder); --full runs every case. Exits with status 1 if any
+    picture in the report folder); --full runs every case but the long ones (FSI2, FSI3: run
+    them by name). Exits with status 1 if any
     quantity misses its target.
     """
     from .validation import (
         CASES,
+        LONG,
         QUICK,
         format_table,
         run_case,
@@ -183,7 +188,7 @@ def validate(
         )
     if case is not None and full:
         raise click.ClickException("--full runs every case: name no CASE with it")
-    names = [case] if case else (list(CASES) if full else list(QUICK))
+    names = [case] if case else ([c for c in CASES if c not in LONG] if full else list(QUICK))
     if case is None and report_dir is None:
         report_dir = "validation-report"
     what = case or ("the full validation suite" if full else "the quick start")

@@ -2,8 +2,9 @@
 
 ``CASES`` maps a case name to a function returning a :class:`~.report.CaseResult`; ``QUICK``
 are the cases of the quick start (``lagfsi validate``: under 2 minutes on 2 cores, compile
-included), ``lagfsi validate --full`` runs them all. The references are in
-``docs/validation.md``; the built-in case files in :mod:`lagfsi.validation.cases`.
+included), ``lagfsi validate --full`` runs them all but the ``LONG`` ones, which run by name.
+The references are in ``docs/validation.md``; the built-in case files in
+:mod:`lagfsi.validation.cases`.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from .report import CaseResult, format_table, write_json_atomic
 from .report_md import write_report, write_results
 from .taylor_green import taylor_green
 from .turek_hron import csm
-from .turek_hron_fsi import turek_hron_fsi1
+from .turek_hron_fsi import turek_hron_fsi1, turek_hron_fsi2, turek_hron_fsi3
 from .vessel import vessel
 
 CASES: dict[str, Callable[[], CaseResult]] = {
@@ -52,6 +53,8 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "bending": bending,
     "csm": csm,
     "turek_hron_fsi1": turek_hron_fsi1,
+    "turek_hron_fsi2": turek_hron_fsi2,
+    "turek_hron_fsi3": turek_hron_fsi3,
     "fracture": fracture,
     "branching": branching,
     "kalthoff": kalthoff,
@@ -60,9 +63,13 @@ CASES: dict[str, Callable[[], CaseResult]] = {
 #: The quick start: one solid case of each kind (tension, shear, the patch test) and the
 #: hydrostatic tank, a few seconds each once compiled.
 QUICK = ("tension", "shear", "patch", "hydrostatic")
+#: Cases of more than an hour on 2 cores, run by name only (not by ``--full``): Turek &
+#: Hron's FSI2 (about 1 h 45 min) and FSI3 (longer).
+LONG = ("turek_hron_fsi2", "turek_hron_fsi3")
 
 __all__ = [
     "CASES",
+    "LONG",
     "QUICK",
     "CaseResult",
     "cases",
