@@ -202,11 +202,12 @@ def test_fluid_second_signal_stops_at_once_without_a_checkpoint(tmp_path, monkey
         return real_step(model, state, *a, **k)
 
     monkeypatch.setattr(fluid_sim, "fluid_step", twice)
-    with pytest.raises(KeyboardInterrupt):
+    before = signal.getsignal(signal.SIGINT)  # SIG_IGN where the shell started pytest in the
+    with pytest.raises(KeyboardInterrupt):  # background, Python's own handler otherwise
         run_case(_ckpt_case(40), str(tmp_path), quiet=True)
     assert not (tmp_path / "checkpoint.npz").exists()
     assert "no checkpoint written" in (tmp_path / "run.log").read_text()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers restored
+    assert signal.getsignal(signal.SIGINT) is before  # handlers restored
 
 
 def test_fluid_restart_from_a_wrong_file_is_a_clear_input_error(tmp_path):
