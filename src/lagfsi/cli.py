@@ -167,8 +167,7 @@ def validate(
 
     Without CASE: the quick start (a few cases, under 2 minutes on 2 cores, with a summary
     picture in the report folder); --full runs every case but the long ones (FSI2, FSI3: run
-    them by name). Exits with status 1 if any
-    quantity misses its target.
+    them by name). Exits with status 1 if any quantity misses its target.
     """
     from .validation import (
         CASES,

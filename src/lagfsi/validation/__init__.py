@@ -64,7 +64,7 @@ CASES: dict[str, Callable[[], CaseResult]] = {
 #: hydrostatic tank, a few seconds each once compiled.
 QUICK = ("tension", "shear", "patch", "hydrostatic")
 #: Cases of more than an hour on 2 cores, run by name only (not by ``--full``): Turek &
-#: Hron's FSI2 (about 1 h 45 min) and FSI3 (longer).
+#: Hron's FSI2 (87 min measured) and FSI3 (2 h or more, estimated).
 LONG = ("turek_hron_fsi2", "turek_hron_fsi3")
 
 __all__ = [

@@ -172,12 +172,21 @@ CHANNEL_HEIGHT = 0.41
 
 
 def low_pass(y: np.ndarray, dt: float, cutoff: float) -> np.ndarray:
-    """y sampled every ``dt`` [s] without its content above ``cutoff`` [Hz]: a 4th-order
-    Butterworth filter run forward and back (no phase shift; scipy.signal.filtfilt)."""
+    """y (n, ...) sampled every ``dt`` [s] without its content above ``cutoff`` [Hz], along
+    its first axis: a 4th-order Butterworth filter run forward and back (no phase shift;
+    scipy.signal.filtfilt)."""
     from scipy.signal import butter, filtfilt
 
     b, a = butter(4, cutoff, fs=1.0 / dt)
-    return filtfilt(b, a, y)
+    return filtfilt(b, a, y, axis=0)
+
+
+def filtered_forces(r: dict) -> tuple[np.ndarray, float]:
+    """The series' forces (n, 2) [N/m] low-passed below half the channel's acoustic
+    frequency, c0 / (4 H) (r["c0"] the sound speed [m/s]), and that cutoff [Hz]."""
+    cutoff = 0.25 * r["c0"] / CHANNEL_HEIGHT
+    dt = float(np.median(np.diff(r["t"])))
+    return low_pass(r["force"], dt, cutoff), cutoff
 
 
 def periodic_result(name: str, ref: dict, r: dict, window: float) -> CaseResult:
@@ -186,16 +195,14 @@ def periodic_result(name: str, ref: dict, r: dict, window: float) -> CaseResult:
     ``window`` [s], against ``ref`` (FSI2 / FSI3).
 
     The forces are low-passed below half the channel's acoustic frequency c0 / (2 H) first
-    (:func:`low_pass`; r["c0"] the sound speed [m/s]): that mode is the water's
-    compressibility, not the benchmark's incompressible flow."""
+    (:func:`filtered_forces`): that mode is the water's compressibility, not the benchmark's
+    incompressible flow."""
     res = CaseResult(name)
     t = r["t"]
     inside = t >= t[-1] - window
-    cutoff = 0.25 * r["c0"] / CHANNEL_HEIGHT
-    dt = float(np.median(np.diff(t)))
+    force, cutoff = filtered_forces(r)
     signals = {"ux": r["disp"][:, 0], "uy": r["disp"][:, 1],
-               "drag": low_pass(r["force"][:, 0], dt, cutoff),
-               "lift": low_pass(r["force"][:, 1], dt, cutoff)}  # fmt: skip
+               "drag": force[:, 0], "lift": force[:, 1]}  # fmt: skip
     w = f"t = {t[-1] - window:.1f}-{t[-1]:.1f} s"
     for q, y in signals.items():
         osc = oscillation(t[inside], y[inside])
@@ -237,17 +244,16 @@ def plot_periodic(r: dict, ref: dict, name: str, path: str) -> str:
     from .plots import plt, save_figure
 
     fig, axes = plt.subplots(2, 2, figsize=(10.0, 6.0), sharex=True)
-    dt = float(np.median(np.diff(r["t"])))
-    cutoff = 0.25 * r["c0"] / CHANNEL_HEIGHT
+    force, cutoff = filtered_forces(r)
     series = [("ux", 1e3 * r["disp"][:, 0], 1e3, "u_x(A) [mm]"),
               ("uy", 1e3 * r["disp"][:, 1], 1e3, "u_y(A) [mm]"),
-              ("drag", r["force"][:, 0], 1.0, f"drag [N/m], below {cutoff:.1f} Hz"),
-              ("lift", r["force"][:, 1], 1.0, f"lift [N/m], below {cutoff:.1f} Hz")]  # fmt: skip
-    for ax, (q, y, scale, label) in zip(axes.flat, series, strict=True):
-        if q in ("drag", "lift"):
-            ax.plot(r["t"], y, lw=0.3, color="0.8")
-            y = low_pass(y, dt, cutoff)
-            ax.set_ylim(np.percentile(y, 0.1) * 1.5, np.percentile(y, 99.9) * 1.5)
+              ("drag", force[:, 0], 1.0, f"drag [N/m], below {cutoff:.1f} Hz"),
+              ("lift", force[:, 1], 1.0, f"lift [N/m], below {cutoff:.1f} Hz")]  # fmt: skip
+    for c, (ax, (q, y, scale, label)) in enumerate(zip(axes.flat, series, strict=True)):
+        if c >= 2:  # the raw force behind, the axis fitted to the filtered one
+            ax.plot(r["t"], r["force"][:, c - 2], lw=0.3, color="0.8")
+            lo, hi = np.percentile(y, [0.1, 99.9])
+            ax.set_ylim(lo - 0.25 * (hi - lo), hi + 0.25 * (hi - lo))
         ax.plot(r["t"], y, lw=0.6)
         mean, amp, _ = ref[q]
         for level in (mean - amp, mean, mean + amp):
