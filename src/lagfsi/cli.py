@@ -64,18 +64,40 @@ def main() -> None:
 @click.option(
     "--overwrite", is_flag=True, help="Replace the files of an earlier run in the output folder."
 )
+@click.option(
+    "--live", is_flag=True,
+    help="Watch the run in a window as it goes (PyVista; without a display the run goes on "
+    "without it).",
+)  # fmt: skip
+@click.option(
+    "--field", default=None,
+    help="The field the live view, movie and screenshot colour by: damage, displacement, "
+    "velocity, von_mises, pressure or density (default: damage when a material can break, "
+    "else pressure with water, else von_mises).",
+)  # fmt: skip
+@click.option(
+    "--movie", type=click.Path(dir_okay=False), default=None,
+    help="Write a movie of the run (.mp4 or .gif), one frame per output frame.",
+)  # fmt: skip
+@click.option(
+    "--screenshot", type=click.Path(dir_okay=False), default=None,
+    help="Keep the view of the last state as a PNG.",
+)  # fmt: skip
 def run(
-    case_file: str, out_dir: str | None, restart: str | None, quiet: bool, overwrite: bool
-) -> None:
+    case_file: str, out_dir: str | None, restart: str | None, quiet: bool, overwrite: bool,
+    live: bool, field: str | None, movie: str | None, screenshot: str | None,
+) -> None:  # fmt: skip
     """Run a case file (TOML, or a built-in case by name): ParaView series, CSV series,
-    checkpoints, log and summary."""
-    from .run import run_case
+    checkpoints, log and summary; with --live a window that shows it as it goes."""
+    from .run import ViewRequest, run_case
 
     try:
         out_dir = out_dir or os.path.join("out", _case_path(case_file).stem)
+        view = ViewRequest(live=live, field=field, movie=movie, screenshot=screenshot)
         summary = run_case(
-            _load(case_file), out_dir, restart=restart, quiet=quiet, overwrite=overwrite
-        )
+            _load(case_file), out_dir, restart=restart, quiet=quiet, overwrite=overwrite,
+            view=view,
+        )  # fmt: skip
     except InputError as exc:
         raise click.ClickException(str(exc)) from exc
     except SimulationError as exc:

@@ -4,7 +4,7 @@
 :class:`CoupledSimulation`, the multi-rate coupled step and its run loop.
 """
 
-from .coupling import CouplingOptions
-from .simulation import CoupledSimulation, with_solid_walls
+from .coupling import CouplingOptions, with_solid_walls
+from .simulation import CoupledSimulation
 
 __all__ = ["CouplingOptions", "CoupledSimulation", "with_solid_walls"]

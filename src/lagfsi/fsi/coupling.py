@@ -28,8 +28,15 @@ overlap:
 and F_sf = -F_fs. kappa = 1/4 (REPULSION_KAPPA) keeps the pair spring's omega dt = sqrt(kappa)
 times the square root of the number of contacts well below Verlet's limit of 2.
 
+The "wall" method's data: :func:`with_solid_walls` appends the solid's particles to the
+fluid model as moving wall rows, and :class:`CoupledList` rebuilds the fluid's neighbour list
+when those rows have moved too.
+
 **Leaks**: a fluid particle closer than dx/2 to a solid particle's centre is inside that
-particle's cube: it has crossed into the solid (:func:`solid_leaks`).
+particle's cube: it has crossed into the solid (:func:`solid_leaks`). Only particles that have
+all their bonds count: one that has lost a bond (broken, or cut by a pre-crack) is at a crack's
+face, and water next to it is water in the crack (between two particles whose bond is broken),
+not a leak.
 
 Kernels are gathers over CSR rows sorted ascending (each particle writes only its own row).
 SI units; 2-D forces are per metre of depth.
@@ -38,7 +45,7 @@ SI units; 2-D forces are per metre of depth.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numba as nb
@@ -52,7 +59,8 @@ from ..core import (
     row_point,
     separation,
 )
-from ..solid import DEFAULT_SAFETY, MAX_COURANT
+from ..fluid import FluidModel, FluidState, VerletList
+from ..solid import DEFAULT_SAFETY, MAX_COURANT, Model
 
 Array = np.ndarray
 
@@ -103,6 +111,49 @@ class CouplingOptions(Options):
     )
 
 
+def with_solid_walls(fluid: FluidModel, solid: Model, guard: bool = False) -> FluidModel:
+    """The fluid model with the solid's particles appended as moving wall rows ("wall"
+    coupling): fluid-like masses rho0 dx^dim, initial positions the solid's reference X;
+    ``guard``: the fluid's wall guard acts on them too (CouplingOptions.guard_solid)."""
+    n_s = solid.n
+    rho0 = fluid.fluid.rho0
+    mass = np.concatenate([fluid.mass, np.full(n_s, rho0 * fluid.dx**fluid.dim)])
+    return replace(
+        fluid,
+        mass=mass,
+        wall_x=np.ascontiguousarray(np.concatenate([fluid.wall_x, solid.X])),
+        wall_v=np.ascontiguousarray(np.concatenate([fluid.wall_v, np.zeros_like(solid.X)])),
+        wall_a=np.ascontiguousarray(np.concatenate([fluid.wall_a, np.zeros_like(solid.X)])),
+        wall_names=[*fluid.wall_names, "solid"],
+        wall_of=np.concatenate([fluid.wall_of, np.full(n_s, len(fluid.wall_names), np.int32)]),
+        wall_volume=np.concatenate([fluid.wall_volume, solid.volume / solid.thickness]),
+        n_solid_wall=fluid.n_solid_wall + n_s,
+        guard_solid=guard,
+    )
+
+
+class CoupledList(VerletList):
+    """The fluid's Verlet list, also rebuilt when a solid wall row has moved skin/2."""
+
+    def __init__(self, model: FluidModel, n_solid_rows: int) -> None:
+        super().__init__(model)
+        self.n_solid_rows = n_solid_rows  # the state's last rows (their first moves with
+        # the fluid's row count when open boundaries add and delete fluid rows)
+        self.solid_built: Array | None = None
+
+    def needs_rebuild(self, state: FluidState) -> bool:
+        if super().needs_rebuild(state) or self.solid_built is None:
+            return True
+        d = state.x[state.x.shape[0] - self.n_solid_rows :] - self.solid_built
+        return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
+
+    def update(self, state: FluidState, force: bool = False) -> bool:
+        rebuilt = super().update(state, force)
+        if rebuilt:
+            self.solid_built = state.x[state.x.shape[0] - self.n_solid_rows :].copy()
+        return rebuilt
+
+
 @nb.njit(parallel=True, cache=True)
 def repulsion_forces(nf, x, v, m, offsets, indices, r0, dt, kappa, out):
     """The paper-style repulsion (module docstring) on every row of a combined fluid + solid
@@ -142,9 +193,14 @@ def repulsion_forces(nf, x, v, m, offsets, indices, r0, dt, kappa, out):
 
 
 @nb.njit(parallel=True, cache=True)
-def solid_leaks(nf, first, x, offsets, indices, depth, hit):
+def solid_leaks(nf, first, x, offsets, indices, depth, crack_face, hit):
     """``hit[i]`` = the first row >= ``first`` (a solid particle) closer than ``depth`` [m] to
-    fluid row i < nf, else -1: the fluid particle is inside that particle's cube."""
+    fluid row i < nf, else -1: the fluid particle is inside that particle's cube, a leak.
+
+    Solid particle j (row first + j) with ``crack_face[j]`` (it has lost a bond, to fracture or
+    to a pre-crack) does not count: it is at a crack's face, and a fluid particle near it is in
+    the crack, between two particles whose bond is broken, where the cubes no longer tile the
+    solid."""
     dim = x.shape[1]
     for i in nb.prange(nf):
         hit[i] = -1
@@ -153,6 +209,8 @@ def solid_leaks(nf, first, x, offsets, indices, depth, hit):
             j = indices[k]
             if j < first:
                 break
+            if crack_face[j - first]:
+                continue
             d0, d1, d2 = separation(xi0, xi1, xi2, x, j, 0.0, 0.0, 0.0, dim)
             if d0 * d0 + d1 * d1 + d2 * d2 < depth * depth:
                 hit[i] = j

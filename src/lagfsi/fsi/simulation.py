@@ -28,7 +28,7 @@ Phys. 97:1990), which drives steel's fastest modes at resonance (omega_max dt ~ 
 docs/design-notes.md has the measurements. Both steps are printed at the start.
 
 A run that goes unstable or leaks (a fluid particle inside a solid particle's cube, inside a
-fixed wall, or outside the declared container) stops with a SimulationError saying where and
+fixed wall, or outside the declared container while the solid is intact) stops with a SimulationError saying where and
 why, and both states are rolled back to the last good check. SI units; 2-D models are per
 metre of depth (the solid's forces are scaled by its thickness).
 """
@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
 
 import numpy as np
 
@@ -46,7 +45,6 @@ from ..errors import InputError, SimulationError
 from ..fluid import (
     FluidModel,
     FluidState,
-    VerletList,
     classify,
     correct,
     fluid_rates,
@@ -62,52 +60,16 @@ from ..fluid import (
     wall_reaction,
 )
 from ..solid import Model, Simulation, verlet_step
-from .coupling import REPULSION_KAPPA, CouplingOptions, repulsion_forces, solid_leaks
+from .coupling import (
+    REPULSION_KAPPA,
+    CoupledList,
+    CouplingOptions,
+    repulsion_forces,
+    solid_leaks,
+    with_solid_walls,
+)
 
 Array = np.ndarray
-
-
-def with_solid_walls(fluid: FluidModel, solid: Model, guard: bool = False) -> FluidModel:
-    """The fluid model with the solid's particles appended as moving wall rows ("wall"
-    coupling): fluid-like masses rho0 dx^dim, initial positions the solid's reference X;
-    ``guard``: the fluid's wall guard acts on them too (CouplingOptions.guard_solid)."""
-    n_s = solid.n
-    rho0 = fluid.fluid.rho0
-    mass = np.concatenate([fluid.mass, np.full(n_s, rho0 * fluid.dx**fluid.dim)])
-    return replace(
-        fluid,
-        mass=mass,
-        wall_x=np.ascontiguousarray(np.concatenate([fluid.wall_x, solid.X])),
-        wall_v=np.ascontiguousarray(np.concatenate([fluid.wall_v, np.zeros_like(solid.X)])),
-        wall_a=np.ascontiguousarray(np.concatenate([fluid.wall_a, np.zeros_like(solid.X)])),
-        wall_names=[*fluid.wall_names, "solid"],
-        wall_of=np.concatenate([fluid.wall_of, np.full(n_s, len(fluid.wall_names), np.int32)]),
-        wall_volume=np.concatenate([fluid.wall_volume, solid.volume / solid.thickness]),
-        n_solid_wall=fluid.n_solid_wall + n_s,
-        guard_solid=guard,
-    )
-
-
-class _CoupledList(VerletList):
-    """The fluid's Verlet list, also rebuilt when a solid wall row has moved skin/2."""
-
-    def __init__(self, model: FluidModel, n_solid_rows: int) -> None:
-        super().__init__(model)
-        self.n_solid_rows = n_solid_rows  # the state's last rows (their first moves with
-        # the fluid's row count when open boundaries add and delete fluid rows)
-        self.solid_built: Array | None = None
-
-    def needs_rebuild(self, state: FluidState) -> bool:
-        if super().needs_rebuild(state) or self.solid_built is None:
-            return True
-        d = state.x[state.x.shape[0] - self.n_solid_rows :] - self.solid_built
-        return bool(np.max(np.einsum("ij,ij->i", d, d), initial=0.0) >= (0.5 * self.skin) ** 2)
-
-    def update(self, state: FluidState, force: bool = False) -> bool:
-        rebuilt = super().update(state, force)
-        if rebuilt:
-            self.solid_built = state.x[state.x.shape[0] - self.n_solid_rows :].copy()
-        return rebuilt
 
 
 class CoupledSimulation(Stepper):
@@ -164,7 +126,7 @@ class CoupledSimulation(Stepper):
         self.fluid = with_solid_walls(fluid, solid, guard) if o.method == "wall" else fluid
         self.fstate = FluidState.initial(self.fluid)
         fm, fs = self.fluid, self.fstate
-        self.nlist = _CoupledList(fm, solid.n if o.method == "wall" else 0)
+        self.nlist = CoupledList(fm, solid.n if o.method == "wall" else 0)
         self.f_solid = np.zeros((solid.n, solid.dim))  # interface force on the solid [N]
         self._cross: tuple[Array, Array] | None = None  # repulsive: fluid + solid CSR
         self._cross_built: Array | None = None
@@ -296,7 +258,7 @@ class CoupledSimulation(Stepper):
                 self._cross = neighbor_csr(x, fm.dx + skin)
                 self._cross_built = x
                 self._check_solid_leaks(x, *self._cross, fs.n_fluid)
-        if rebuilt and self.options.container is not None:
+        if rebuilt and self.options.container is not None and not self.cracked:
             xf = fs.x[: fs.n_fluid]
             out = np.flatnonzero(~self.options.container.contains(xf))
             if out.size:
@@ -308,10 +270,37 @@ class CoupledSimulation(Stepper):
                     "time step too large)"
                 )
 
+    @property
+    def cracked(self) -> bool:
+        """Whether a bond of the solid has broken: from then on fluid outside the container
+        has escaped through a crack, not leaked (it is counted: :meth:`escaped_fluid`; an
+        escape through an intact wall is still caught, inside the cubes of its particles)."""
+        return self.solid.forces.broken[1].shape[0] > 0
+
+    def crack_faces(self) -> Array:
+        """(N_s,) bool: the solid particles at a crack's face, that have lost a bond (broken,
+        or cut by a pre-crack)."""
+        m = self.solid.model
+        face = np.zeros(m.n, bool)
+        if m.precrack_face.shape[0]:
+            face |= m.precrack_face
+        b_off = self.solid.forces.broken[0]
+        if b_off.shape[0] == m.n + 1:
+            face |= np.diff(b_off) > 0
+        return face
+
+    def escaped_fluid(self) -> int:
+        """Fluid particles outside the container [-] (0 without one)."""
+        if self.options.container is None:
+            return 0
+        return int(
+            np.count_nonzero(~self.options.container.contains(self.fstate.x[: self.fstate.n_fluid]))
+        )
+
     def _check_solid_leaks(self, x: Array, off: Array, idx: Array, first: int) -> None:
         fm, fs = self.fluid, self.fstate
         hit = np.empty(fs.n_fluid, np.int64)
-        solid_leaks(fs.n_fluid, first, x, off, idx, 0.5 * fm.dx, hit)
+        solid_leaks(fs.n_fluid, first, x, off, idx, 0.5 * fm.dx, self.crack_faces(), hit)
         bad = np.flatnonzero(hit >= 0)
         if bad.size:
             i = int(bad[0])

@@ -39,6 +39,7 @@ from ..case import Case
 from ..errors import InputError, SimulationError
 from ..io import checkpoint, write_text_atomic
 from .estimate import check_fits
+from .live import LiveView, ViewRequest
 
 #: Seconds between progress lines.
 PROGRESS_SECONDS = 5.0
@@ -119,6 +120,19 @@ class PhysicsRun:
     def describe(self) -> dict[str, Any]:
         """The summary's entries of this physics (counts, steps)."""
         return {}
+
+    def view_fields(self) -> dict[str, tuple[str, ...]]:
+        """The point sets a live view shows and the fields (lagfsi.run.live.FIELDS) of each."""
+        return {}
+
+    def default_view_field(self) -> str:
+        """The field a live view colours by unless told."""
+        raise NotImplementedError
+
+    def view(self, field: str) -> list[tuple[str, Any, Any]]:
+        """The point sets of the current state: (name, positions (n, dim) [m], the values
+        (n,) of ``field`` in SI units, or None where the set does not have it)."""
+        raise NotImplementedError
 
     def extra(self) -> dict[str, float | str]:
         """Run-loop values a checkpoint keeps (e.g. the settling phase)."""
@@ -360,11 +374,15 @@ def run_case(
     restart: str | None = None,
     quiet: bool = False,
     overwrite: bool = False,
+    view: ViewRequest | None = None,
 ) -> dict[str, Any]:
     """Run ``case`` into ``out_dir`` (module docstring); returns the run summary. A run that
     fails raises SimulationError, an interrupted one KeyboardInterrupt, after writing the
     checkpoint, the last frame and the summary. A folder that holds another run's files is
-    refused unless ``overwrite`` (which removes them) or ``restart`` (which continues it)."""
+    refused unless ``overwrite`` (which removes them) or ``restart`` (which continues it).
+    ``view``: a live window, movie or screenshot of the run (:mod:`lagfsi.run.live`)."""
+    if view is not None:
+        view.check()
     _check_folder(out_dir)
     _prepare_folder(out_dir, restart, overwrite)
     log = _logger(out_dir, quiet)
@@ -401,10 +419,10 @@ def run_case(
         setup_s = time.perf_counter() - t_setup
         log.info(f"set up in {setup_s:.1f} s (compile included)")
         stop.deferred = True
-        return _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary)
+        return _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary, view)
 
 
-def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary):
+def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary, view):
     """The run of a set-up ``job`` (:func:`run_case`'s second half)."""
     sim, out = job.sim, case.spec.output
     series = Series(os.path.join(out_dir, "series.csv"), job.columns)
@@ -426,6 +444,9 @@ def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary
         log.info(f"restarted from {restart} at step {sim.step}, t = {sim.t:.6g} s")
     progress = Progress(log, job.goal(), sim)
     written = [-1]
+    live = None
+    if view is not None and view.wanted:
+        live = LiveView(job, view, f"lagfsi: {case.name}", log.info)
 
     def output() -> None:
         if written[0] == sim.step:
@@ -433,6 +454,8 @@ def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary
         written[0] = sim.step
         series.add(job.row())
         job.frames()
+        if live is not None:
+            live.frame()
 
     def save() -> None:
         extra = {**loop, **job.extra(), "case_data": json.dumps(case.data)}
@@ -450,44 +473,54 @@ def _run(case, job, out_dir, restart, log, stop, summary, setup_s, write_summary
             loop["next_time"] = (math.floor(sim.t / out.every_time + 1e-9) + 1) * out.every_time
         if out.checkpoint_every and sim.step % out.checkpoint_every == 0:
             save()
+        if live is not None:
+            live.tick()
         on_check(sim)
 
     def finish(status: str) -> None:
         summary.update(status=status, step=sim.step, time_s=sim.t, final=series.last(),
                        wall_time_s=time.perf_counter() - t0, **job.describe())  # fmt: skip
+        if live is not None:
+            summary["view"] = live.stats()
         write_summary()
 
-    if sim.step == 0 and job.initial_frame:
-        output()
     try:
-        stop.check()  # a signal that came while the run was set up
-        status = job.run(on_step, on_check)
-    except BaseException as exc:
-        if isinstance(exc, SimulationError):
-            save()  # the simulation rolled back to its last good state: keep it
+        if sim.step == 0 and job.initial_frame:
             output()
-            summary["error"] = str(exc)
-            log.info(f"run stopped: {exc}; last good state written to {ckpt} and the output series")
-            finish("failed")
-            raise
-        if not _interrupted_by_a_signal(exc):
-            raise
-        if stop.clean:  # a whole step: keep it (checkpoint) and show it (frame, series row)
-            save()
-            output()
-            log.info(f"interrupted at step {sim.step}: checkpoint written to {ckpt}")
-        else:
-            log.info(
-                f"interrupted inside step {sim.step} (a second signal): no checkpoint written; "
-                f"the last one in {ckpt}, if any, is kept"
-            )
-        finish("interrupted")
-        raise KeyboardInterrupt from None
-    output()
-    progress.update(sim, force=True)
-    finish(status)
-    log.info(
-        f"done: {status} in {setup_s + summary['wall_time_s']:.2f} s (set-up and compile "
-        f"{setup_s:.2f} s, the run {summary['wall_time_s']:.2f} s); output in {out_dir}"
-    )
-    return summary
+        try:
+            stop.check()  # a signal that came while the run was set up
+            status = job.run(on_step, on_check)
+        except BaseException as exc:
+            if isinstance(exc, SimulationError):
+                save()  # the simulation rolled back to its last good state: keep it
+                output()
+                summary["error"] = str(exc)
+                log.info(
+                    f"run stopped: {exc}; last good state written to {ckpt} and the output series"
+                )
+                finish("failed")
+                raise
+            if not _interrupted_by_a_signal(exc):
+                raise
+            if stop.clean:  # a whole step: keep it (checkpoint) and show it (frame, series row)
+                save()
+                output()
+                log.info(f"interrupted at step {sim.step}: checkpoint written to {ckpt}")
+            else:
+                log.info(
+                    f"interrupted inside step {sim.step} (a second signal): no checkpoint written; "
+                    f"the last one in {ckpt}, if any, is kept"
+                )
+            finish("interrupted")
+            raise KeyboardInterrupt from None
+        output()
+        progress.update(sim, force=True)
+        finish(status)
+        log.info(
+            f"done: {status} in {setup_s + summary['wall_time_s']:.2f} s (set-up and compile "
+            f"{setup_s:.2f} s, the run {summary['wall_time_s']:.2f} s); output in {out_dir}"
+        )
+        return summary
+    finally:
+        if live is not None:  # the movie and screenshot so far are kept, whatever happened
+            live.close()

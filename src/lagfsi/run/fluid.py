@@ -40,6 +40,30 @@ def fluid_frame(
     return np.concatenate([f["x"], state.x[sl]]), fields
 
 
+#: The fields a live view can show on the fluid (lagfsi.run.live.FIELDS).
+FLUID_VIEW_FIELDS = ("pressure", "velocity", "density")
+
+
+def fluid_view(model: FluidModel, state: FluidState, field: str) -> list[tuple[str, Any, Any]]:
+    """The live view's point sets of a fluid: "fluid" (positions [m] and ``field``'s values:
+    pressure [Pa], |v| [m/s] or density [kg/m^3]; None for another field) and "walls" (the
+    fixed wall particles, plain; the solid's rows of a coupled run are left out)."""
+    nf = state.n_fluid
+    x = state.x[:nf]
+    values = None
+    if field == "pressure":
+        values = state.p[:nf]
+    elif field == "density":
+        values = state.rho[:nf]
+    elif field == "velocity":
+        values = np.sqrt(np.einsum("ij,ij->i", state.v[:nf], state.v[:nf]))
+    sets: list[tuple[str, Any, Any]] = [("fluid", x, values)]
+    n_fixed = model.n_wall - model.n_solid_wall
+    if n_fixed:
+        sets.append(("walls", state.x[nf : nf + n_fixed], None))
+    return sets
+
+
 class FluidRun(PhysicsRun):
     """A fluid case: a drag ``damping`` [1/s] until ``damping_time`` [s] first (settling),
     then the free run to ``steps`` or ``end_time``."""
@@ -86,6 +110,15 @@ class FluidRun(PhysicsRun):
         return [st.step, st.t, st.dt, sim.kinetic_energy(), sim.fluid_mass(), speed,
                 float(rho.min()), float(rho.max()), float(p.min()), float(p.max()),
                 *st.open_mass.tolist()]  # fmt: skip
+
+    def view_fields(self) -> dict[str, tuple[str, ...]]:
+        return {"fluid": FLUID_VIEW_FIELDS, "walls": ()}
+
+    def default_view_field(self) -> str:
+        return "pressure"
+
+    def view(self, field: str) -> list[tuple[str, Any, Any]]:
+        return fluid_view(self.sim.model, self.sim.state, field)
 
     def frames(self) -> None:
         if self.vtk is not None:

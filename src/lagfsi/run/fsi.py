@@ -1,6 +1,8 @@
 """A coupled case's run: its simulation, series (mean water pressure, kinetic energy, total
-momentum, largest solid displacement, probe displacements; per metre of depth in 2-D) and
-frames (``solid.pvd`` as a solid case's, ``fluid.pvd`` as a fluid case's)."""
+momentum, largest solid displacement, probe displacements; per metre of depth in 2-D; with a
+container the fluid particles outside it; with a breakable material the crack columns and
+``broken_bonds.csv`` as a solid case's) and frames (``solid.pvd`` as a solid case's,
+``fluid.pvd`` as a fluid case's)."""
 
 from __future__ import annotations
 
@@ -11,8 +13,9 @@ import numpy as np
 
 from ..io import VtkSeries
 from .common import PhysicsRun
-from .fluid import fluid_frame
-from .solid import nearest_particles, solid_frame
+from .crack import CrackSeries
+from .fluid import FLUID_VIEW_FIELDS, fluid_frame, fluid_view
+from .solid import nearest_particles, solid_frame, solid_view, solid_view_fields
 
 
 class CoupledRun(PhysicsRun):
@@ -32,6 +35,11 @@ class CoupledRun(PhysicsRun):
         self.columns = ["step", "time_s", "p_mean_Pa", "kinetic_energy_J", "momentum_x",
                         "momentum_y", "momentum_z", "max_solid_u_m"]  # fmt: skip
         self.columns += [f"{n}_u{'xyz'[a]}_m" for n, _ in self.probes for a in range(X.shape[1])]
+        self.container = case.spec.coupling.container is not None
+        if self.container:
+            self.columns.append("fluid_escaped")  # outside the container, once cracked
+        self.crack = CrackSeries(self.sim.solid.model, case.spec.precracks, out_dir)
+        self.columns += self.crack.columns
         self.solid_vtk = VtkSeries(out_dir, "solid") if out.vtk else None
         self.fluid_vtk = VtkSeries(out_dir, "fluid") if out.vtk else None
 
@@ -54,7 +62,27 @@ class CoupledRun(PhysicsRun):
         u = sim.solid.state.u
         return [float(sim.step), sim.t, float(np.mean(sim.fstate.p[:nf])), sim.kinetic_energy(),
                 *mom.tolist(), float(np.sqrt(np.max(np.einsum("ij,ij->i", u, u)))),
-                *[float(c) for _, i in self.probes for c in u[i]]]  # fmt: skip
+                *[float(c) for _, i in self.probes for c in u[i]],
+                *([float(sim.escaped_fluid())] if self.container else []),
+                *self.crack.row(sim.solid.state, sim.solid.forces.family)]  # fmt: skip
+
+    def extra(self) -> dict[str, float | str]:
+        return self.crack.extra()
+
+    def restore_extra(self, extra: dict[str, float | str]) -> None:
+        self.crack.restore_extra(extra)
+
+    def view_fields(self) -> dict[str, tuple[str, ...]]:
+        return {"solid": solid_view_fields(self.sim.solid.model), "fluid": FLUID_VIEW_FIELDS,
+                "walls": ()}  # fmt: skip
+
+    def default_view_field(self) -> str:
+        return "damage" if self.sim.solid.model.breakable else "pressure"
+
+    def view(self, field: str) -> list[tuple[str, Any, Any]]:
+        s = self.sim.solid
+        solid = ("solid", *solid_view(s.model, s.state, s.forces.family, field))
+        return [solid, *fluid_view(self.sim.fluid, self.sim.fstate, field)]
 
     def frames(self) -> None:
         if self.solid_vtk is None:

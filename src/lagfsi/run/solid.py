@@ -12,13 +12,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..io import VtkSeries, pad3, write_text_atomic
+from ..io import VtkSeries, pad3
 from ..solid import (
     Model,
-    Precrack,
     State,
-    broken_bond_log,
-    crack_tip,
     damage,
     intact_family,
     reaction,
@@ -27,6 +24,7 @@ from ..solid import (
     von_mises,
 )
 from .common import PhysicsRun
+from .crack import CrackSeries
 
 
 def solid_frame(
@@ -49,14 +47,24 @@ def solid_frame(
     return state.positions(model.X), fields
 
 
-def write_broken_bonds(path: str, log: dict[str, np.ndarray]) -> None:
-    """The broken-bond log (:func:`~lagfsi.solid.broken_bond_log`, docs/outputs.md) as CSV,
-    atomically: time [s], the two particles, the bond's reference midpoint [m]."""
-    axes = "xyz"[: log["x"].shape[1]]
-    lines = ["time_s,i,j," + ",".join(f"{a}_m" for a in axes)]
-    for t, i, j, x in zip(log["t"], log["i"], log["j"], log["x"], strict=True):
-        lines.append(f"{t:.17g},{i},{j}," + ",".join(f"{v:.17g}" for v in x))
-    write_text_atomic(path, "\n".join(lines) + "\n")
+def solid_view_fields(model: Model) -> tuple[str, ...]:
+    """The fields a live view can show on a solid (lagfsi.run.live.FIELDS)."""
+    return (("damage",) if model.breakable else ()) + ("displacement", "velocity", "von_mises")
+
+
+def solid_view(model: Model, state: State, family, field: str) -> tuple[np.ndarray, Any]:
+    """The solid's current positions [m] (N, dim) and ``field``'s values (N,) (None if a solid
+    has no such field): damage, |u| [m], |v| [m/s] or the von Mises stress [Pa]."""
+    x = state.positions(model.X)
+    if field == "damage" and model.breakable:
+        return x, damage(model, family)
+    if field == "displacement":
+        return x, np.sqrt(np.einsum("ij,ij->i", state.u, state.u))
+    if field == "velocity":
+        return x, np.sqrt(np.einsum("ij,ij->i", state.v, state.v))
+    if field == "von_mises":
+        return x, von_mises(stress(model, state))
+    return x, None
 
 
 #: How far [dx] a probe's point may be from the particle it follows.
@@ -101,14 +109,8 @@ class SolidRun(PhysicsRun):
         self.columns += [f"probe_{n}_u{a}_m" for n, _ in self.probes for a in axes]
         self.rigid = [rb.name for rb in m.rigid]
         self.columns += [f"rigid_{r}_force_{a}_N" for r in self.rigid for a in axes]
-        self.cracks = [Precrack(tuple(map(tuple, c.points))) for c in spec.precracks]
-        # (t [s], length [m]) at the last row, for the crack speed
-        start = broken_bond_log(m, self.sim.state.bond_broken_t)
-        self.crack_prev = (0.0, crack_tip(m, start, self.cracks)[1])
-        if m.breakable:
-            self.columns += ["broken_bonds", "damage_max"]
-            self.columns += [f"crack_tip_{a}_m" for a in axes]
-            self.columns += ["crack_length_m", "crack_speed_m_s"]
+        self.crack = CrackSeries(m, spec.precracks, out_dir)
+        self.columns += self.crack.columns
         self.vtk = VtkSeries(out_dir, "particles") if spec.output.vtk else None
         self.info = None
 
@@ -145,31 +147,23 @@ class SolidRun(PhysicsRun):
             row += st.u[i].tolist()
         for r in self.rigid:  # the force the particles exert on each rigid body
             row += rigid_reaction(m, st, r).tolist()
-        if m.breakable:
-            row += self._crack_row(m, st)
-        return row
-
-    def _crack_row(self, m: Model, st: State) -> list[float]:
-        """Broken bonds (pairs), the largest damage, the crack tip, length and speed (the
-        change of length since the last row); writes the broken-bond log too."""
-        log = broken_bond_log(m, st.bond_broken_t)
-        write_broken_bonds(f"{self.out_dir}/broken_bonds.csv", log)
-        tip, length = crack_tip(m, log, self.cracks)
-        t0, l0 = self.crack_prev
-        speed = (length - l0) / (st.t - t0) if st.t > t0 else 0.0
-        self.crack_prev = (st.t, length)
-        broken = len(log["t"])
-        dmg = float(damage(m, self.sim.forces.family).max())
-        return [broken, dmg, *tip.tolist(), length, speed]
+        return row + self.crack.row(st, self.sim.forces.family)
 
     def extra(self) -> dict[str, float | str]:
-        if not self.sim.model.breakable:
-            return {}
-        return {"crack_prev_t": self.crack_prev[0], "crack_prev_length": self.crack_prev[1]}
+        return self.crack.extra()
 
     def restore_extra(self, extra: dict[str, float | str]) -> None:
-        t = float(extra.get("crack_prev_t", 0.0))
-        self.crack_prev = (t, float(extra.get("crack_prev_length", 0.0)))
+        self.crack.restore_extra(extra)
+
+    def view_fields(self) -> dict[str, tuple[str, ...]]:
+        return {"solid": solid_view_fields(self.sim.model)}
+
+    def default_view_field(self) -> str:
+        return "damage" if self.sim.model.breakable else "von_mises"
+
+    def view(self, field: str) -> list[tuple[str, Any, Any]]:
+        sim = self.sim
+        return [("solid", *solid_view(sim.model, sim.state, sim.forces.family, field))]
 
     def frames(self) -> None:
         if self.vtk is not None:

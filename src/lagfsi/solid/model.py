@@ -100,6 +100,8 @@ class Model:
     # both (0,) when no material can break
     critical_stretch: Array = field(default_factory=lambda: np.zeros(0))
     fracture_energy: Array = field(default_factory=lambda: np.zeros(0))
+    # (N,) bool: the particle lost a bond to a pre-crack (its face); (0,) without pre-cracks
+    precrack_face: Array = field(default_factory=lambda: np.zeros(0, bool))
 
     @property
     def breakable(self) -> bool:
@@ -311,7 +313,9 @@ class ModelBuilder:
         horizon = opts.horizon_dx * self.dx
         h = 0.5 * horizon
         offsets, indices = build_bonds(X, body_of, horizon)
+        uncut = np.diff(offsets)
         offsets, indices = fracture.cut_bonds(X, offsets, indices, self.precracks)
+        precrack_face = np.diff(offsets) < uncut if self.precracks else np.zeros(0, bool)
         lonely = np.flatnonzero(np.diff(offsets) == 0)
         if lonely.size:
             raise InputError(
@@ -381,6 +385,7 @@ class ModelBuilder:
             nu_pinned=nu_pinned,
             normals=_normals(X, vol, offsets, indices, h),
             body_accel=np.zeros((0, self.dim)),
+            precrack_face=precrack_face,
         )
         if any(mat.breakable for mat in mats) and opts.order == 2:
             warnings.warn(
