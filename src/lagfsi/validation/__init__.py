@@ -28,6 +28,7 @@ from .patch import patch
 from .plots import summary_figure
 from .report import CaseResult, format_table, write_json_atomic
 from .report_md import write_report, write_results
+from .sneddon import sneddon
 from .taylor_green import taylor_green
 from .turek_hron import csm
 from .turek_hron_fsi import turek_hron_fsi1, turek_hron_fsi2, turek_hron_fsi3
@@ -58,6 +59,7 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "fracture": fracture,
     "branching": branching,
     "kalthoff": kalthoff,
+    "sneddon": sneddon,
 }
 
 #: The quick start: one solid case of each kind (tension, shear, the patch test) and the
