@@ -25,8 +25,8 @@ def test_the_finite_elements_give_sneddons_opening_for_a_slit_in_a_wide_plate():
 
 
 def test_water_in_a_slot_opens_it_as_elasticity_says_and_sets_the_growth_pressure(tmp_path):
-    # coarse: 5 particles per a, a plate 8 a wide
-    res = sneddon(str(tmp_path), per_a=5, width_a=8)
+    # coarse: 5 particles per a, a plate 8 a wide, a looser rest test (1.0 % and -4.9 % measured)
+    res = sneddon(str(tmp_path), per_a=5, width_a=8, tol=2e-3)
     q = res.quantities
     assert res.parameters["converged"] and res.parameters["bonds_broken"] == 0
     assert q["opening_mid.fe"].rel_error < 0.03

@@ -15,6 +15,7 @@ from . import cases
 from .bar import compression, shear, tension
 from .bending import bending
 from .branching import branching
+from .burst import vessel_burst
 from .channel import poiseuille_open
 from .cylinder import cylinder, cylinder_shedding
 from .dambreak import dambreak
@@ -60,6 +61,7 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "branching": branching,
     "kalthoff": kalthoff,
     "sneddon": sneddon,
+    "vessel_burst": vessel_burst,
 }
 
 #: The quick start: one solid case of each kind (tension, shear, the patch test) and the

@@ -82,9 +82,9 @@ def opening_profile(sim, geo: dict) -> tuple[Array, Array]:
     return np.array(xs), np.array(w)
 
 
-def solve(case: Case, geo: dict, max_steps: int = 12_000) -> dict:
+def solve(case: Case, geo: dict, max_steps: int = 12_000, tol: float = TOL) -> dict:
     """Run the case to equilibrium (its drag): blocks of BLOCK fluid steps until the central
-    opening changes by less than TOL over each of two blocks in a row. Returns the simulation, the steps, the
+    opening changes by less than ``tol`` over each of two blocks in a row. Returns the simulation, the steps, the
     wall time and whether it converged."""
     sim = case.build(log=None)
     t0 = time.perf_counter()
@@ -94,7 +94,7 @@ def solve(case: Case, geo: dict, max_steps: int = 12_000) -> dict:
         x, w = opening_profile(sim, geo)
         mid = float(np.mean(w[np.argsort(np.abs(x))[:2]]))
         # two blocks in a row: a swing's turning point is not mistaken for the rest state
-        calm = calm + 1 if last is not None and abs(mid - last) <= TOL * abs(mid) else 0
+        calm = calm + 1 if last is not None and abs(mid - last) <= tol * abs(mid) else 0
         last = mid
         if calm == 2:
             converged = True
@@ -123,14 +123,15 @@ def face_load(sim, geo: dict) -> float:
 
 
 def sneddon(
-    out_dir: str | None = None, per_a: int | None = None, width_a: float | None = None
-) -> CaseResult:
+    out_dir: str | None = None, per_a: int | None = None, width_a: float | None = None,
+    tol: float = TOL,
+) -> CaseResult:  # fmt: skip
     """The case (module docstring); ``per_a``, ``width_a``: another resolution and plate
-    (:func:`sneddon_case`; the tests' coarse run)."""
+    (:func:`sneddon_case`), ``tol`` the convergence test (the tests' coarse run)."""
     start = time.perf_counter()
     case, geo = sneddon_case(per_a, width_a)
     res = CaseResult("sneddon")
-    out = solve(case, geo)
+    out = solve(case, geo, tol=tol)
     sim = out["sim"]
     nf = sim.fstate.n_fluid
     p = float(np.mean(sim.fstate.p[:nf]))

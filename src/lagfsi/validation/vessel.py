@@ -41,7 +41,7 @@ import numpy as np
 from ..core import Disk
 from ..fluid import WATER, FluidBuilder, FluidOptions, pack_fluid_points
 from ..fsi import CoupledSimulation, CouplingOptions
-from ..solid import SolidOptions
+from ..solid import STEEL, ElasticSolid, SolidOptions
 from .lame import (
     PAPER_DX,
     PAPER_N_INNER,
@@ -76,15 +76,18 @@ def build_vessel(
     solid_options: SolidOptions | None = None,
     pack: bool | None = None,
     log=None,
+    material: ElasticSolid = STEEL,
 ) -> CoupledSimulation:
     """The coupled vessel (module docstring): water at gauge pressure ``p0`` [Pa] inside the
-    steel ring, plane ``strain`` or ``stress``, coupling ``method``, particles on the square
-    ``layout`` "lattice" (the paper's) or on concentric circles, "polar" (body-fitted); the
-    disk r <= b is the container the water must stay in (a leak check). ``pack``: pack the
-    water against the ring first (default: for the polar layout)."""
+    ring of ``material`` (the paper's steel), plane ``strain`` or ``stress``, coupling
+    ``method``, particles on the square ``layout`` "lattice" (the paper's) or on concentric
+    circles, "polar" (body-fitted); the disk r <= b is the container the water must stay in
+    (a leak check). ``pack``: pack the water against the ring first (default: for the polar
+    layout)."""
     _, ring = paper_vessel(dx, n_inner, n_wall)
     pts = vessel_points(layout, dx, n_inner, n_wall)
-    solid = ring_builder(plane, dx, n_inner, n_wall, layout=layout).build(solid_options)
+    builder = ring_builder(plane, dx, n_inner, n_wall, material=material, layout=layout)
+    solid = builder.build(solid_options)
     water_x, water_volume = pts["water_x"], pts["water_volume"]
     options = FluidOptions(wall="adami" if method == "wall" else "lennard_jones")
     if layout == "polar" if pack is None else pack:

@@ -1,0 +1,145 @@
+"""The paper's vessel bursts (docs/validation.md §15): the water-filled steel ring of §5, its
+steel given a fracture energy, pressurised until it breaks.
+
+Reference: the ring bursts where Lamé's solution first meets the fracture criterion at the
+inner wall, the hoop strain u(a)/a reaching the critical stretch s0 (the bonds along the hoop
+stretch by the hoop strain): p* = s0 a / u(a; p = 1 Pa), the water's pressure at
+equilibrium. Plane strain, the polar (body-fitted) ring of §5 judged, the paper's lattice ring
+shown.
+
+- ``criterion``: the coupled vessel is linear until a bond breaks, so one equilibrium below
+  the burst gives the model's burst pressure, p s0 / s_max (s_max the most stretched bond;
+  judged, 5 %).
+- ``sweep``: runs from initial pressures around the one whose coupled equilibrium is p*
+  (each on a Dask worker), each with a drag that damps the ring's breathing beyond critical,
+  so the pressure arrives without the overshoot of a sudden load: which burst (a bond broke)
+  and which held. The burst pressure is the midpoint of the highest equilibrium pressure that
+  held and the lowest that burst (the coupled equilibrium of §5 for a run that burst, since it
+  never reaches one; judged, 5 %).
+
+Not here yet: a run past the burst with the water escaping. Fragments of the ring went
+unstable within 0.5 ms of bursting (a particle flew off; the run stops with that message).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import math
+import time
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..fluid import WATER
+from ..solid import STEEL, bond_stretches
+from .lame import PAPER_DX, PAPER_N_INNER, PAPER_N_WALL, lame, ring_compliance
+from .lame import vessel_equilibrium as coupled_equilibrium
+from .report import CaseResult
+
+#: The steel's fracture energy [J/m^2] (maraging steel 18Ni(300), as in the Kalthoff-Winkler
+#: case, docs/validation.md §12.5); the criterion gives its critical stretch at dx.
+FRACTURE_ENERGY = 2.2e4
+BREAKABLE_STEEL = dataclasses.replace(STEEL, fracture_energy=FRACTURE_ENERGY)
+#: Pressure [Pa] of the run that gives the model's criterion (well below the burst).
+PROBE_PRESSURE = 10e6
+#: The sweep's initial pressures, over the one whose coupled equilibrium is Lamé's p*.
+SWEEP = (0.90, 0.95, 0.98, 1.02, 1.05, 1.10)
+#: The sweep's drag [1/s]: over twice the breathing frequency (~9e3 rad/s), overdamped.
+SWEEP_DRAG = 2e4
+A, B = PAPER_N_INNER * PAPER_DX, (PAPER_N_INNER + PAPER_N_WALL) * PAPER_DX
+
+
+def _vessel():
+    return importlib.import_module("lagfsi.validation.vessel")
+
+
+def lame_burst(s0: float) -> float:
+    """Lamé's burst pressure p* [Pa]: the hoop strain at r = a reaches ``s0`` (plane strain)."""
+    m = BREAKABLE_STEEL
+    return s0 * A / float(lame(A, A, B, 1.0, m.E, m.nu, "strain")["u"])
+
+
+def initial_for(p_eq: float) -> float:
+    """The initial gauge pressure [Pa] whose coupled equilibrium (§5) is ``p_eq``: §5's
+    p = K[(1 + p0/K)(a/(a + c p))^2 - 1] solved for p0 (c the ring's compliance)."""
+    m = BREAKABLE_STEEL
+    c = ring_compliance(A, B, m.E, m.nu, "strain")
+    K = WATER.K
+    return K * ((1 + p_eq / K) * ((A + c * p_eq) / A) ** 2 - 1)
+
+
+def burst_run(p0: float, layout: str = "polar", drag: float = SWEEP_DRAG,
+              max_steps: int = 4000) -> dict:  # fmt: skip
+    """One vessel from initial pressure ``p0`` [Pa] to equilibrium (or its burst): the
+    equilibrium pressure [Pa], bonds broken, most stretched bond, critical stretch, status."""
+    v = _vessel()
+    sim = v.build_vessel("strain", p0, "wall", layout, material=BREAKABLE_STEEL)
+    s0 = float(np.min(sim.solid.model.critical_stretch))
+    status = "held"
+    try:
+        out = v.solve_vessel(sim, drag=drag, max_steps=max_steps)
+        p = out["p"]
+    except SimulationError as exc:
+        status, p = f"failed: {str(exc)[:120]}", math.nan
+    broken = int(np.isfinite(sim.solid.state.bond_broken_t).sum() // 2)
+    if broken:
+        status = "burst" if not status.startswith("failed") else f"burst, then {status}"
+    s_max = float(np.max(bond_stretches(sim.solid.model, sim.solid.state.u)))
+    return {"p0": p0, "p": p, "broken": broken, "s_max": s_max, "s0": s0, "status": status,
+            "t": sim.t}  # fmt: skip
+
+
+def _sweep(p0s: list[float], workers: int) -> list[dict]:
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:  # fmt: skip
+        return client.gather(client.map(burst_run, p0s, pure=False))
+
+
+def vessel_burst(out_dir: str | None = None, workers: int = 2) -> CaseResult:
+    """The case (module docstring)."""
+    start = time.perf_counter()
+    res = CaseResult("vessel_burst")
+    probe = {lay: burst_run(PROBE_PRESSURE, lay, drag=1000.0, max_steps=12_000)
+             for lay in ("polar", "lattice")}  # fmt: skip
+    s0 = probe["polar"]["s0"]
+    p_star = lame_burst(s0)
+    res.parameters = {"fracture_energy_J_m2": FRACTURE_ENERGY, "s0": s0, "lame_burst_Pa": p_star,
+                      "sweep_drag_per_s": SWEEP_DRAG, "a_m": A, "b_m": B}  # fmt: skip
+    for lay, run in probe.items():
+        judged = lay == "polar"
+        res.add(f"criterion.{lay}", run["p"] * run["s0"] / run["s_max"], p_star,
+                0.05 if judged else None,
+                f"p s0 / s_max at the equilibrium from {PROBE_PRESSURE / 1e6:g} MPa (p = "
+                f"{run['p']:.4g} Pa, s_max = {run['s_max']:.4g}) against Lamé's p* = s0 a / u(a)"
+                + ("" if judged else " [the paper's lattice ring, whose staircase concentrates "
+                   "the strain: shown, target not applied]"))  # fmt: skip
+    p0s = [f * initial_for(p_star) for f in SWEEP]
+    runs = sorted(_sweep(p0s, workers), key=lambda r: r["p0"])
+    held = [r for r in runs if r["status"] == "held"]
+    burst = [r for r in runs if r["broken"] > 0]
+    ref_p = {r["p0"]: coupled_equilibrium(A, B, r["p0"], WATER.K, STEEL.E, STEEL.nu,
+                                          "strain")[0] for r in runs}  # fmt: skip
+    res.parameters["sweep"] = [{k: r[k] for k in ("p0", "p", "broken", "status")} for r in runs]
+    if held and burst and max(r["p0"] for r in held) < min(r["p0"] for r in burst):
+        hi_held = max(held, key=lambda r: r["p0"])
+        lo_burst = min(burst, key=lambda r: r["p0"])
+        p_burst = 0.5 * (hi_held["p"] + ref_p[lo_burst["p0"]])
+        note = (
+            f"held up to p = {hi_held['p']:.4g} Pa, burst from p = {ref_p[lo_burst['p0']]:.4g}"
+            f" Pa (coupled equilibrium of p0 = {lo_burst['p0']:.4g} Pa): the midpoint"
+        )
+    else:
+        p_burst = math.nan
+        note = f"the sweep did not bracket the burst: {[r['status'] for r in runs]}"
+    res.add(
+        "sweep.burst_pressure",
+        p_burst,
+        p_star,
+        0.05,
+        f"{note}; {len(runs)} runs on {workers} Dask workers, drag {SWEEP_DRAG:g} 1/s",
+    )
+    res.wall_time_s = time.perf_counter() - start
+    return res
