@@ -268,3 +268,33 @@ def test_order_2_with_a_breakable_material_warns_and_refits_damaged_particles_li
     lost = np.diff(fam.offsets) < np.diff(m.bond_offsets)
     assert lost.any()
     assert np.all(fam.fit_order[lost] == 1) and np.all(m.fit_order[lost] == 2)
+
+
+def test_the_ghosts_of_a_face_clamp_never_break_nor_do_their_bonds():
+    # the clamp's ghosts carry the free part's mirrored displacement in the force pass, not
+    # material: a 1 % stretch everywhere (s0 = 0.2 %) breaks every bond but theirs
+    from lagfsi.solid import fixed
+
+    dx = 1e-3
+    b = ModelBuilder(2, dx, plane="stress")
+    b.add_box("bar", (6, 10), BRITTLE)
+    b.add(fixed(face_region("clamp", 1, "max", 2, dx), 2, at="face"))
+    m = b.build()
+    ghost = np.zeros(m.n, bool)
+    ghost[m.ghosts.idx] = True
+    row = np.repeat(np.arange(m.n), np.diff(m.bond_offsets))
+    touches = ghost[row] | ghost[m.bond_indices]
+    assert touches.any() and (~touches).any()
+    br = Breaker(m)
+    u = 0.01 * m.X
+    fam = reference_family(m)
+    lim2, hit, row_hit = br.test_arrays(fam)
+    hit[:] = 0
+    over_stretched(m.X, u, fam.offsets, fam.indices, lim2, hit, row_hit)
+    assert np.all(hit[touches] == 0) and np.all(hit[~touches] == 1)
+    # the fused test of the force pass (correspondence, order 1) says the same
+    sim = Simulation(m, log=None)
+    sim.state.u[:] = u
+    sim.forces(sim.state)
+    broken = np.isfinite(sim.state.bond_broken_t)
+    assert broken.any() and not broken[touches].any()

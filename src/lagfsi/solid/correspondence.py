@@ -187,6 +187,8 @@ def _gradient_kernel(dim: int, test: bool, subset: bool = False):
             if subset and row_hit[i] == 0:
                 continue
             lim = lim2[i] if test else 0.0
+            if lim < 0.0:  # a ghost
+                lim = np.inf
             marked = 0
             xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
             ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
@@ -225,7 +227,9 @@ def _gradient_kernel(dim: int, test: bool, subset: bool = False):
                     q22 += g * a2 * d2
                 if test:  # written for every bond, without a branch: the loop vectorizes
                     a2 = u[j, 2] - ui2 if three else 0.0
-                    over = stretched(d0, d1, d2, a0, a1, a2, lim, R2)
+                    # a ghost's bonds never break (its limit is negative: fracture.Breaker)
+                    lim_ij = lim if lim2[j] >= 0.0 else np.inf
+                    over = stretched(d0, d1, d2, a0, a1, a2, lim_ij, R2)
                     hit[k] = over
                     marked += over
             for c in range(dim):

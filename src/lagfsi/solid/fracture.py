@@ -13,7 +13,10 @@ particle whose remaining family no longer spans every direction (K_i singular) l
 bonds too: it keeps its mass and momentum and takes part in contact only.
 
 The critical stretch comes from the fracture energy G_c [J/m^2]
-(:mod:`lagfsi.solid.criterion`).
+(:mod:`lagfsi.solid.criterion`). The ghosts of a condition at a face
+(:mod:`lagfsi.solid.conditions`) never break, nor any bond of theirs: they are no material,
+and in the force pass their displacement is the mirror of the free part's, so a bond between
+two of them stretches where the free part is compressed.
 
 The state of the bonds is one array, :attr:`State.bond_broken_t` (M,) [s]: the time each bond
 of the reference contact matrix broke, inf while intact. Everything else (the current family
@@ -83,14 +86,15 @@ def stretched(d0, d1, d2, a0, a1, a2, lim2, R2):
 @nb.njit(parallel=True, cache=True)
 def over_stretched(X, u, offsets, indices, lim2, hit, row_hit):
     """Mark the bonds stretched past their limit: hit[k] = 1 where |x_ij|^2 > lim2_i |X_ij|^2
-    (lim2 = (1 + s0)^2 per particle, inf where unbreakable), row_hit[i] = 1 for their rows.
+    (lim2 = (1 + s0)^2 per particle, inf where unbreakable, negative for a ghost, none of whose
+    bonds breaks, also tested from its neighbours' rows), row_hit[i] = 1 for their rows.
     Only writes where it marks (the caller clears what it used). Returns how many it marked."""
     n, dim = X.shape
     total = 0
     three = dim == 3
     for i in nb.prange(n):
         lim = lim2[i]
-        if lim == np.inf:
+        if lim == np.inf or lim < 0.0:  # unbreakable, or a ghost
             continue
         c = 0
         for k in range(offsets[i], offsets[i + 1]):
@@ -100,7 +104,8 @@ def over_stretched(X, u, offsets, indices, lim2, hit, row_hit):
             d2 = X[j, 2] - X[i, 2] if three else 0.0
             a2 = u[j, 2] - u[i, 2] if three else 0.0
             R2 = d0 * d0 + d1 * d1 + d2 * d2
-            if stretched(d0, d1, d2, u[j, 0] - u[i, 0], u[j, 1] - u[i, 1], a2, lim, R2):
+            lim_ij = lim if lim2[j] >= 0.0 else np.inf  # a ghost's bonds never break
+            if stretched(d0, d1, d2, u[j, 0] - u[i, 0], u[j, 1] - u[i, 1], a2, lim_ij, R2):
                 hit[k] = 1
                 c += 1
         if c:
@@ -208,6 +213,8 @@ class Breaker:
         self.model = model
         s0 = model.critical_stretch
         self.lim2 = np.where(np.isfinite(s0), (1.0 + s0) ** 2, np.inf)
+        if model.ghosts is not None:  # ghosts are no material: negative, none of their
+            self.lim2[model.ghosts.idx] = -1.0  # bonds breaks (tested from either end)
         self.hit = np.zeros(model.bond_indices.shape[0], np.uint8)
         self.row_hit = np.zeros(model.n, np.uint8)
         self._K = np.zeros((model.n, model.dim, model.dim))

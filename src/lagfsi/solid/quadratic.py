@@ -147,6 +147,8 @@ def _fit_kernel(dim: int, test: bool):
             xi0, xi1, xi2 = X[i, 0], X[i, 1], (X[i, 2] if three else 0.0)
             ui0, ui1, ui2 = u[i, 0], u[i, 1], (u[i, 2] if three else 0.0)
             lim = lim2[i] if test else 0.0
+            if lim < 0.0:  # a ghost
+                lim = np.inf
             marked = 0
             n0 = n1 = n2 = zero
             for k in range(offsets[i], offsets[i + 1]):
@@ -164,7 +166,8 @@ def _fit_kernel(dim: int, test: bool):
                 if three:
                     a2 = u[j, 2] - ui2
                     n2 = acc(n2, w * a2, d0, d1, d2)
-                if test and stretched(d0, d1, d2, a0, a1, a2, lim, R2):
+                lim_ij = lim if not test or lim2[j] >= 0.0 else np.inf  # a ghost's: never
+                if test and stretched(d0, d1, d2, a0, a1, a2, lim_ij, R2):
                     hit[k] = 1
                     marked += 1
             if test and marked:

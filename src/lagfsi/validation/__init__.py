@@ -22,6 +22,7 @@ from .dambreak import dambreak
 from .fluid import hydrostatic, poiseuille
 from .fracture import fracture
 from .gate import gate
+from .gate_brittle import gate_brittle
 from .hertz import hertz, hertz3d
 from .hertz_study import hertz_study
 from .kalthoff import kalthoff
@@ -62,6 +63,7 @@ CASES: dict[str, Callable[[], CaseResult]] = {
     "kalthoff": kalthoff,
     "sneddon": sneddon,
     "vessel_burst": vessel_burst,
+    "gate_brittle": gate_brittle,
 }
 
 #: The quick start: one solid case of each kind (tension, shear, the patch test) and the

@@ -34,6 +34,27 @@ def graded(length: float, h0: float, uniform: float, growth: float = 1.08) -> Ar
     return np.array(xs)
 
 
+def element_stiffness(hx: Array, hy: Array, D: Array) -> Array:
+    """(n_el, 8, 8) stiffness of rectangular bilinear elements of sides hx, hy (n_el,) [m]
+    (2 x 2 Gauss points), D the (3, 3) plane elasticity matrix [Pa]; nodes counter-clockwise
+    from the lower left, dofs (u_x, u_y) per node."""
+    Ke = np.zeros((hx.shape[0], 8, 8))
+    g = 1 / np.sqrt(3)
+    for xi in (-g, g):
+        for eta in (-g, g):
+            dxi = 0.25 * np.array([-(1 - eta), 1 - eta, 1 + eta, -(1 + eta)])
+            deta = 0.25 * np.array([-(1 - xi), -(1 + xi), 1 + xi, 1 - xi])
+            dNx = dxi[None, :] * 2 / hx[:, None]
+            dNy = deta[None, :] * 2 / hy[:, None]
+            B = np.zeros((hx.shape[0], 3, 8))
+            B[:, 0, 0::2] = dNx
+            B[:, 1, 1::2] = dNy
+            B[:, 2, 0::2] = dNy
+            B[:, 2, 1::2] = dNx
+            Ke += np.einsum("eki,kl,elj->eij", B, D, B) * (hx * hy / 4)[:, None, None]
+    return Ke
+
+
 def plate_displacement(
     half_width: float, depth: float, a: float, p0: float, E: float, nu: float, h0: float
 ) -> tuple[Array, Array, Array]:
@@ -50,19 +71,7 @@ def plate_displacement(
     el = np.stack([nid[:-1, :-1], nid[1:, :-1], nid[1:, 1:], nid[:-1, 1:]], -1).reshape(-1, 4)
     hx = np.repeat(np.diff(x), ny - 1)
     hy = np.tile(np.diff(y), nx - 1)
-    Ke = np.zeros((el.shape[0], 8, 8))
-    for xi in (-1 / np.sqrt(3), 1 / np.sqrt(3)):
-        for eta in (-1 / np.sqrt(3), 1 / np.sqrt(3)):
-            dxi = 0.25 * np.array([-(1 - eta), 1 - eta, 1 + eta, -(1 + eta)])
-            deta = 0.25 * np.array([-(1 - xi), -(1 + xi), 1 + xi, 1 - xi])
-            dNx = dxi[None, :] * 2 / hx[:, None]
-            dNy = deta[None, :] * 2 / hy[:, None]
-            B = np.zeros((el.shape[0], 3, 8))
-            B[:, 0, 0::2] = dNx
-            B[:, 1, 1::2] = dNy
-            B[:, 2, 0::2] = dNy
-            B[:, 2, 1::2] = dNx
-            Ke += np.einsum("eki,kl,elj->eij", B, D, B) * (hx * hy / 4)[:, None, None]
+    Ke = element_stiffness(hx, hy, D)
     dofs = np.stack([2 * el, 2 * el + 1], -1).reshape(-1, 8)
     rows = np.repeat(dofs, 8, axis=1).ravel()
     cols = np.tile(dofs, (1, 8)).ravel()

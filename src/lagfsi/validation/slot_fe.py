@@ -21,28 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spl
 
-from .plate_fe import graded
+from .plate_fe import element_stiffness, graded
 
 Array = np.ndarray
-
-
-def _element_stiffness(hx: Array, hy: Array, D: Array) -> Array:
-    """(n_el, 8, 8) stiffness of rectangular bilinear elements of sides hx, hy (n_el,) [m]."""
-    Ke = np.zeros((hx.shape[0], 8, 8))
-    g = 1 / np.sqrt(3)
-    for xi in (-g, g):
-        for eta in (-g, g):
-            dxi = 0.25 * np.array([-(1 - eta), 1 - eta, 1 + eta, -(1 + eta)])
-            deta = 0.25 * np.array([-(1 - xi), -(1 + xi), 1 + xi, 1 - xi])
-            dNx = dxi[None, :] * 2 / hx[:, None]
-            dNy = deta[None, :] * 2 / hy[:, None]
-            B = np.zeros((hx.shape[0], 3, 8))
-            B[:, 0, 0::2] = dNx
-            B[:, 1, 1::2] = dNy
-            B[:, 2, 0::2] = dNy
-            B[:, 2, 1::2] = dNx
-            Ke += np.einsum("eki,kl,elj->eij", B, D, B) * (hx * hy / 4)[:, None, None]
-    return Ke
 
 
 def slot_plate(
@@ -68,7 +49,7 @@ def slot_plate(
     keep = ~((ex < ia) & (ey < jb))  # the slot's quarter is empty
     ex, ey = ex[keep], ey[keep]
     el = np.stack([nid[ex, ey], nid[ex + 1, ey], nid[ex + 1, ey + 1], nid[ex, ey + 1]], -1)
-    Ke = _element_stiffness(np.diff(x)[ex], np.diff(y)[ey], D)
+    Ke = element_stiffness(np.diff(x)[ex], np.diff(y)[ey], D)
     dofs = np.stack([2 * el, 2 * el + 1], -1).reshape(-1, 8)
     rows = np.repeat(dofs, 8, axis=1).ravel()
     cols = np.tile(dofs, (1, 8)).ravel()
