@@ -21,7 +21,7 @@ import pytest
 from lagfsi.case import Case
 from lagfsi.errors import InputError
 from lagfsi.run import ViewRequest, run_case
-from lagfsi.run.live import PLAIN
+from lagfsi.run.live import PLAIN, LiveView
 from lagfsi.validation.cases import data as builtin_case_dict
 
 pytest.importorskip("pyvista")
@@ -89,6 +89,25 @@ def test_the_live_window_under_xvfb_shows_the_water_inside_the_ring(tmp_path, mo
     assert np.median(r_ring) > r_water  # the ring's pixels lie outside the water's
     # radii in the set-up's ratio (outer / inner = 0.468 / 0.351), within a particle
     assert r_ring.max() / r_water == pytest.approx(0.468 / 0.351, abs=0.08)
+
+
+def test_closing_the_window_ends_the_view_not_the_run(tmp_path, monkeypatch, xvfb):
+    monkeypatch.setenv("DISPLAY", xvfb)
+    real = LiveView.tick
+
+    def tick(self):  # the user closes the window after its second frame
+        real(self)
+        if self.frames_drawn >= 2 and not self._gone:
+            self.plotter.close()
+
+    monkeypatch.setattr(LiveView, "tick", tick)
+    movie = tmp_path / "run.gif"
+    summary = run_case(vessel(400, every=50), str(tmp_path / "run"), quiet=True,
+                       view=ViewRequest(live=True, movie=str(movie), fps=50.0))  # fmt: skip
+    assert summary["status"] == "finished" and summary["step"] == 400
+    assert "the window was closed; the run goes on" in open(tmp_path / "run" / "run.log").read()
+    frames = iio.imread(movie, index=None)  # the frames until the window closed
+    assert 1 <= frames.shape[0] < 9
 
 
 def test_without_a_display_the_run_says_so_and_goes_on(tmp_path, monkeypatch, caplog):

@@ -207,8 +207,13 @@ class LiveView:
         self._next = time.perf_counter() + max(1.0 / self.request.fps, dt)
 
     @property
+    def _gone(self) -> bool:
+        """Whether the window was closed (by its user)."""
+        return bool(getattr(self.plotter, "_closed", False))
+
+    @property
     def window_open(self) -> bool:
-        return self.live and not getattr(self.plotter, "_closed", False)
+        return self.live and not self._gone
 
     def tick(self) -> None:
         """After a step: redraw the window if its frame is due."""
@@ -222,7 +227,7 @@ class LiveView:
 
     def frame(self) -> None:
         """At an output frame: a movie frame (the window redrawn first)."""
-        if self._movie_tmp is None:
+        if self._movie_tmp is None or self._gone:
             return
         if not self.live:
             self._draw()
@@ -241,18 +246,26 @@ class LiveView:
 
     def close(self) -> None:
         """The last frame into the screenshot, the movie into place, the window closed."""
+        gone = self._gone  # the user closed the window: the movie keeps its frames so far
         try:
-            self._draw()
-            self.plotter.render()
-            if self.request.screenshot is not None:
+            if not gone:
+                self._draw()
+                self.plotter.render()
+            if self.request.screenshot is not None and not gone:
                 tmp = f"{os.path.splitext(self.request.screenshot)[0]}.partial.png"
                 self.plotter.screenshot(tmp)
                 os.replace(tmp, self.request.screenshot)
                 self.log(f"screenshot written to {self.request.screenshot}")
+            elif self.request.screenshot is not None:
+                self.log("the window was closed: no screenshot of the last state")
             if self._movie_tmp is not None:
-                self.plotter.mwriter.close()
-                self.plotter.mwriter = None
-                os.replace(self._movie_tmp, self.request.movie)
-                self.log(f"movie written to {self.request.movie}")
+                writer = getattr(self.plotter, "mwriter", None)
+                if writer is not None:  # (closing the window closes it too)
+                    writer.close()
+                    self.plotter.mwriter = None
+                if os.path.exists(self._movie_tmp):
+                    os.replace(self._movie_tmp, self.request.movie)
+                    self.log(f"movie written to {self.request.movie}")
         finally:
-            self.plotter.close()
+            if not gone:
+                self.plotter.close()
