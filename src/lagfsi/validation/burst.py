@@ -120,8 +120,9 @@ def vessel_burst(out_dir: str | None = None, workers: int = 2) -> CaseResult:
     runs = sorted(_sweep(p0s, workers), key=lambda r: r["p0"])
     held = [r for r in runs if r["status"] == "held"]
     burst = [r for r in runs if r["broken"] > 0]
-    ref_p = {r["p0"]: coupled_equilibrium(A, B, r["p0"], WATER.K, STEEL.E, STEEL.nu,
-                                          "strain")[0] for r in runs}  # fmt: skip
+    mat = BREAKABLE_STEEL
+    ref_p = {r["p0"]: coupled_equilibrium(A, B, r["p0"], WATER.K, mat.E, mat.nu, "strain")[0]
+             for r in runs}  # fmt: skip
     res.parameters["sweep"] = [{k: r[k] for k in ("p0", "p", "broken", "status")} for r in runs]
     if held and burst and max(r["p0"] for r in held) < min(r["p0"] for r in burst):
         hi_held = max(held, key=lambda r: r["p0"])

@@ -116,7 +116,7 @@ def references(geo: dict, p: float, x: Array) -> dict:
     return {"sneddon": sneddon, "fe": fe, "irwin": irwin, "p_c": feddersen}
 
 
-def face_load(sim, geo: dict) -> float:
+def face_load(sim) -> float:
     """The force [N/m] the water puts on the slot's upper half, in +y."""
     upper = sim.solid.model.X[:, 1] > 0
     return float(np.sum(sim.f_solid[upper, 1]))
@@ -166,7 +166,7 @@ def sneddon(
             f"p s0 / s_max (s0 = {s0:.4g}, s_max = {s_max:.4g}: the model is linear until a bond "
             f"breaks) against sqrt(E' G_c / (pi a)) = {ref['irwin']:.4g} Pa over Feddersen's "
             f"sqrt(sec(pi a / W)); {broken} bonds broke in the run")  # fmt: skip
-    load = face_load(sim, geo) / (2 * geo["a"])
+    load = face_load(sim) / (2 * geo["a"])
     res.add("face_load_over_p", load / p, 1.0, None, "the water's force on the slot's upper "
             "face over p times its length 2a")  # fmt: skip
     if out_dir is not None:
