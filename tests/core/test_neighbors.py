@@ -45,10 +45,11 @@ def test_rows_sorted_no_self_and_symmetric():
 def test_thread_count_does_not_change_result():
     x = np.random.default_rng(2).random((3000, 2))
     n0 = numba.get_num_threads()
+    n_many = numba.config.NUMBA_NUM_THREADS  # all numba may use (the session runs one)
     try:
         numba.set_num_threads(1)
         one = neighbor_csr(x, 0.05)
-        numba.set_num_threads(n0)
+        numba.set_num_threads(n_many)
         many = neighbor_csr(x, 0.05)
     finally:
         numba.set_num_threads(n0)

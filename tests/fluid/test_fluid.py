@@ -143,10 +143,11 @@ def test_gather_kernels_do_not_depend_on_thread_count():
     x = model.x_init + rng.normal(0, 0.001, (nf, 2))
     v = rng.normal(0, 0.3, (nf, 2))
     n0 = numba.get_num_threads()
+    n_many = numba.config.NUMBA_NUM_THREADS  # all numba may use (the session runs one)
     try:
         numba.set_num_threads(1)
         one = _rates(model, x=x, v=v)
-        numba.set_num_threads(n0)
+        numba.set_num_threads(n_many)
         many = _rates(model, x=x, v=v)
     finally:
         numba.set_num_threads(n0)

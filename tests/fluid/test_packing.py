@@ -76,12 +76,14 @@ def test_polar_vessel_water_packs_against_its_ring(packed_vessel_water):
 
 def test_packing_is_the_same_on_one_and_two_threads(packed_vessel_water):
     *_, args, out = packed_vessel_water
-    numba.set_num_threads(1)
+    n0 = numba.get_num_threads()
     try:
+        numba.set_num_threads(1)
         one = pack_fluid_points(*args, max_iter=50)
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)  # all numba may use
+        two = pack_fluid_points(*args, max_iter=50)
     finally:
-        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    two = pack_fluid_points(*args, max_iter=50)
+        numba.set_num_threads(n0)
     assert np.array_equal(one.points, two.points)
 
 

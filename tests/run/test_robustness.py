@@ -52,8 +52,9 @@ def test_same_case_is_bit_identical_on_repeat_and_with_one_or_two_threads():
     case = Case.from_dict(_case(steps=200))
     results = []
     n0 = numba.get_num_threads()
+    n_many = numba.config.NUMBA_NUM_THREADS  # all numba may use (the session runs one)
     try:
-        for threads in (n0, 1, n0):
+        for threads in (n_many, 1, n_many):
             numba.set_num_threads(threads)
             sim = lf.Simulation(case.build(), log=None)
             sim.run(steps=200)

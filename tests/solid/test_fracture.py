@@ -1,6 +1,8 @@
 """Fracture (lagfsi.solid.fracture): pre-cracks, the stretch criterion, the family that is left,
 particles cut loose, momentum, and restarts."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -298,3 +300,64 @@ def test_the_ghosts_of_a_face_clamp_never_break_nor_do_their_bonds():
     sim.forces(sim.state)
     broken = np.isfinite(sim.state.bond_broken_t)
     assert broken.any() and not broken[touches].any()
+
+
+def test_a_strength_scatter_breaks_the_weakest_bonds_first():
+    # every bond stretched by the same eps (u = eps X): a bond breaks where eps passes the
+    # smaller of its two ends' scattered limits, s0 (1 + w (2U - 1)) (brute-force oracle)
+    w = 0.2
+    mat = ElasticSolid(E=1e9, nu=0.25, rho=1000.0, critical_stretch=2e-3, name="scattered",
+                       strength_scatter=w, scatter_seed=7)  # fmt: skip
+    m = ModelBuilder(2, 1e-3, plane="stress").add_box("b", (8, 8), mat).build()
+    f = m.strength_factor
+    assert f.min() >= 1 - w and f.max() < 1 + w and np.ptp(f) > w  # spread over the range
+    again = ModelBuilder(2, 1e-3, plane="stress").add_box("b", (8, 8), mat).build()
+    np.testing.assert_array_equal(again.strength_factor, f)  # the seed fixes the strengths
+    other = replace(mat, scatter_seed=8)
+    other_m = ModelBuilder(2, 1e-3, plane="stress").add_box("b", (8, 8), other).build()
+    assert not np.array_equal(other_m.strength_factor, f)
+    eps = 2e-3
+    sim = Simulation(m, log=None)
+    sim.state.u[:] = eps * m.X
+    sim.forces(sim.state)
+    row = np.repeat(np.arange(m.n), np.diff(m.bond_offsets))
+    weak = eps > 2e-3 * np.minimum(f[row], f[m.bond_indices])
+    broken = np.isfinite(sim.state.bond_broken_t)
+    assert 0 < weak.sum() < weak.size
+    # the weak bonds break; a particle they left with a family along one line loses the rest
+    assert np.all(broken[weak])
+    lone = np.diff(sim.forces.family.offsets) == 0
+    np.testing.assert_array_equal(broken & ~weak, (lone[row] | lone[m.bond_indices]) & ~weak)
+
+
+def test_a_scatter_on_a_material_that_never_breaks_is_refused():
+    with pytest.raises(InputError, match="strength_scatter"):
+        ElasticSolid(E=1e9, nu=0.25, rho=1000.0, strength_scatter=0.1)
+    with pytest.raises(InputError, match="strength_scatter"):
+        ElasticSolid(E=1e9, nu=0.25, rho=1000.0, critical_stretch=1e-3, strength_scatter=0.5)
+
+
+def test_a_family_near_a_line_counts_as_singular_and_lets_go():
+    # a corner particle left with two bonds theta apart (K's condition ~ 4 / theta^2): at
+    # 45 degrees ((1, 0) and (1, 1) dx) it keeps them, at 18.4 degrees ((3, 0) and (3, 1))
+    # they go too (MAX_CONDITION)
+    from lagfsi.solid.fracture import MAX_CONDITION
+
+    m = (
+        ModelBuilder(2, 1e-3, plane="stress")
+        .add_box("b", (6, 6), BRITTLE)
+        .build(SolidOptions(horizon_dx=3.2))
+    )
+    corner = int(np.argmin(m.X.sum(axis=1)))
+    lo, hi = m.bond_offsets[corner], m.bond_offsets[corner + 1]
+    steps = np.round((m.X[m.bond_indices[lo:hi]] - m.X[corner]) / 1e-3).astype(int)
+    for keep, kept in (([(1, 0), (1, 1)], 2), ([(3, 0), (3, 1)], 0)):
+        d = np.array(keep, float)
+        assert (np.linalg.cond(d.T @ d) < MAX_CONDITION) == (kept == 2)  # 6.9 and 40
+        breaker = Breaker(m)
+        fam = reference_family(m)
+        hit = breaker.test_arrays(fam)[1]
+        hit[lo:hi] = [tuple(s_) not in keep for s_ in steps.tolist()]
+        broken_t = np.full(m.bond_indices.shape[0], np.inf)
+        fam = breaker.apply(fam, int(hit.sum()), 0.0, broken_t)
+        assert fam.offsets[corner + 1] - fam.offsets[corner] == kept

@@ -25,11 +25,15 @@ def test_the_finite_elements_give_sneddons_opening_for_a_slit_in_a_wide_plate():
 
 
 def test_water_in_a_slot_opens_it_as_elasticity_says_and_sets_the_growth_pressure(tmp_path):
-    # coarse: 5 particles per a, a plate 8 a wide, a looser rest test (1.0 % and -4.9 % measured)
+    # coarse: 5 particles per a, a plate 8 a wide, a looser rest test (1.0 % and -4.9 % measured;
+    # pumped -4.9 %)
     res = sneddon(str(tmp_path), per_a=5, width_a=8, tol=2e-3)
     q = res.quantities
     assert res.parameters["converged"] and res.parameters["bonds_broken"] == 0
     assert q["opening_mid.fe"].rel_error < 0.03
     assert q["growth_pressure"].rel_error < 0.10
+    # pumped: the first bond breaks at the pressure the linear criterion gives (-4.9 % both)
+    assert q["growth_pressure.pumped"].rel_error < 0.10
+    assert q["growth_pressure.pumped"].value == pytest.approx(q["growth_pressure"].value, rel=0.02)
     assert q["face_load_over_p"].value == pytest.approx(1.0, abs=0.1)
     assert (tmp_path / "sneddon.png").exists()

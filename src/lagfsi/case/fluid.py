@@ -11,6 +11,7 @@ and the generated reference ``docs/case-files.md``): ``[simulation]``, ``[liquid
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
@@ -91,6 +92,18 @@ class FluidBodySpec(Options):
         "reference",
         "particle masses: rho0 dx^dim ('reference') or rho_init dx^dim ('initial': filled at p)",
     )
+    mass_rate: float = option(
+        0.0,
+        "water pumped into the body: each particle's mass and density grow at the same rate, "
+        "shared in proportion to its mass, so the total grows as M0 + mass_rate t (raises the "
+        "pressure of water in a closed space; lagfsi.fluid.step.pump); per unit thickness in 2-D",
+        unit="kg/s",
+        range=NON_NEGATIVE,
+    )
+    pump_until: float | None = option(
+        None, "the time the pump (mass_rate) stops (none: it runs the whole run)", unit="s",
+        range=POSITIVE,
+    )  # fmt: skip
 
     def check(self) -> None:
         if self.pressure is not None and self.hydrostatic_surface is not None:
@@ -243,7 +256,8 @@ class FluidCase(Case):
             if body.pressure is not None:
                 p0 = body.pressure
                 pressure = lambda X, p0=p0: np.full(X.shape[0], p0)  # noqa: E731
-            b.add_fluid(shape, velocity=velocity, pressure=pressure, mass_at=body.mass_at)
+            b.add_fluid(shape, velocity=velocity, pressure=pressure, mass_at=body.mass_at,
+                         mass_rate=body.mass_rate, pump_until=body.pump_until or math.inf)  # fmt: skip
         for k, w in enumerate(spec.walls):
             field = f"case.walls[{k}]"
             shape = _fluid_shape(w.shape, f"{field}.shape", dim, dx)

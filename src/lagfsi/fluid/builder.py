@@ -40,7 +40,7 @@ class FluidBuilder:
         if g.shape != (dim,) or not np.all(np.isfinite(g)):
             raise InputError("gravity", gravity, f"{dim} finite numbers (m/s^2)")
         self.gravity = g
-        self.fluid_parts: list[tuple[Array, Array, Array]] = []
+        self.fluid_parts: list[tuple[Array, ...]] = []
         self.walls: list[tuple[str, object, Array | None]] = []
         self.tanks: list[tuple[Array, Array, int | None, bool]] = []
         self.lower = np.zeros(dim)
@@ -53,13 +53,15 @@ class FluidBuilder:
         velocity=None,
         pressure: Callable | None = None,
         mass_at: str = "reference",
+        mass_rate: float = 0.0,
+        pump_until: float = math.inf,
     ) -> FluidBuilder:
         """Fill ``shape`` with fluid, one particle per lattice cell of side dx (see
         :meth:`add_fluid_points` for the other arguments)."""
         pts = fill(shape, self.dx)
         if pts.shape[1] != self.dim:
             raise InputError("fluid.shape", shape, f"a {self.dim}-D shape")
-        return self.add_fluid_points(pts, None, velocity, pressure, mass_at)
+        return self.add_fluid_points(pts, None, velocity, pressure, mass_at, mass_rate, pump_until)
 
     def add_fluid_points(
         self,
@@ -68,6 +70,8 @@ class FluidBuilder:
         velocity=None,
         pressure: Callable | None = None,
         mass_at: str = "reference",
+        mass_rate: float = 0.0,
+        pump_until: float = math.inf,
     ) -> FluidBuilder:
         """Fluid particles at ``points`` (n, dim) [m], about dx apart, each with its cell's
         ``volume`` (n,) [m^dim] (default dx^dim; e.g. the cells of a body-fitted, polar
@@ -80,9 +84,16 @@ class FluidBuilder:
         water at the reference density; a column's weight is then rho0 g H exactly); or
         "initial", rho_init dx^dim (the cell is full of water at its initial pressure: a
         vessel filled at a gauge pressure p0 holds rho(p0) times its volume).
+        ``mass_rate`` [kg/s; kg/(m s) per unit thickness in 2-D]: water pumped into these
+        particles, shared in proportion to their initial masses (:func:`~.step.pump`), until
+        time ``pump_until`` [s] (default: the whole run).
         """
         if mass_at not in ("reference", "initial"):
             raise InputError("fluid.mass_at", mass_at, '"reference" or "initial"')
+        if not (math.isfinite(mass_rate) and mass_rate >= 0.0):
+            raise InputError("fluid.mass_rate", mass_rate, "a finite rate >= 0 [kg/s]")
+        if not pump_until > 0.0:
+            raise InputError("fluid.pump_until", pump_until, "a time > 0 [s]")
         pts = np.asarray(points, float)
         if pts.ndim != 2 or pts.shape[1] != self.dim or not np.all(np.isfinite(pts)):
             raise InputError("fluid.points", pts.shape, f"finite points of shape (n, {self.dim})")
@@ -113,7 +124,8 @@ class FluidBuilder:
                 raise InputError("fluid.pressure", float(p.min()), "pressures above -K")
         ref = np.full(pts.shape[0], self.fluid.rho0) if mass_at == "reference" else rho
         mass = ref * vol
-        self.fluid_parts.append((pts, vel, rho, mass))
+        rate = mass_rate * mass / mass.sum()
+        self.fluid_parts.append((pts, vel, rho, mass, rate, np.full(pts.shape[0], pump_until)))
         return self
 
     def add_inflow(self, name: str, lower, upper, direction: str, velocity) -> FluidBuilder:
@@ -238,7 +250,8 @@ class FluidBuilder:
             pts = fill(bd.box, self.dx)
             vel = bd.prescribed_velocity(pts, 0.0) if bd.inflow else np.zeros_like(pts)
             rho = np.full(pts.shape[0], self.fluid.rho0)
-            parts.append((pts, vel, rho, rho * self.dx**self.dim))
+            none = np.zeros(pts.shape[0])
+            parts.append((pts, vel, rho, rho * self.dx**self.dim, none, none))
             zone.append(np.full(pts.shape[0], k + 1, np.int8))
         walls = list(self.walls) + self.tank_walls(int(math.ceil(2.0 * h_dx - 1e-9)))
         xf = np.concatenate([f[0] for f in parts])
@@ -302,7 +315,20 @@ class FluidBuilder:
             lj_r0=opts.lj_r0 * self.dx,
             open_boundaries=boundaries,
             zone_init=np.concatenate(zone) if boundaries else None,
+            **self._pump(parts, boundaries),
         )
+
+    @staticmethod
+    def _pump(parts: list, boundaries: list) -> dict[str, Array]:
+        """Each fluid particle's pumped mass rate [kg/s] and the time its pump stops [s]
+        (FluidModel.mass_rate, pump_until), none if nothing is pumped."""
+        rate = np.concatenate([f[4] for f in parts])
+        if not rate.any():
+            return {}
+        if boundaries:  # their rows come and go: a particle number no longer names one
+            raise InputError("fluid.mass_rate", float(rate.sum()),
+                             "0 in a run with open boundaries (inflow / outflow)")  # fmt: skip
+        return {"mass_rate": rate, "pump_until": np.concatenate([f[5] for f in parts])}
 
     def _check_overlap(self, x: Array, nf: int, wall_names: list[str]) -> None:
         r = 0.5 * self.dx

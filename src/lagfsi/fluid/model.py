@@ -60,6 +60,10 @@ class FluidModel:
     #: the start, the state's own count changes as particles enter and leave
     open_boundaries: list[OpenBoundary] = field(default_factory=list)
     zone_init: Array | None = None  # (n_fluid,) int8: 0 domain, k + 1 buffer of boundary k
+    #: a pump (lagfsi.fluid.step.pump): (n_fluid,) each particle's mass rate [kg/s; kg/(m s)
+    #: per unit thickness in 2-D] in the builder's order, None without one
+    mass_rate: Array | None = None
+    pump_until: Array | None = None  # (n_fluid,) [s] when each particle's pump stops
 
     @cached_property
     def zones(self) -> Zones:

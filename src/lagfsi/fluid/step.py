@@ -300,11 +300,37 @@ def predict(model: FluidModel, state: FluidState, dt: float) -> None:
 
 def correct(model: FluidModel, state: FluidState, dt: float) -> None:
     """The second half kick with the new rates, v = v_half + dt/2 a, rho = rho_half + dt/2
-    drho, and the EOS pressure of the new density."""
+    drho, the pump's mass (:func:`pump`), and the EOS pressure of the new density."""
     nf = state.n_fluid
     _correct(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho)
+    if model.mass_rate is not None:
+        pump(model, state, dt)
     rho0, K, gamma, p_b, eos_kind = model.fluid.eos_params
     eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, model.options.clamp_pressure)
+
+
+def pump(model: FluidModel, state: FluidState, dt: float) -> None:
+    """Water pumped in over ``dt`` [s]: each fluid particle's mass grows by its rate
+    (:attr:`FluidModel.mass_rate`, kg/s) times dt, its volume m / rho unchanged, so its
+    density grows in proportion: m' = m + q dt, rho' = rho m' / m. The total mass then grows
+    by the pump's rate exactly, M(t) = M0 + Q t, and a closed volume V of water at rest holds
+    rho = M(t) / V: a model of water fed into a closed space (a vessel, a crack) through its
+    whole volume, which raises its pressure without a jet. A particle's pump stops at its
+    :attr:`FluidModel.pump_until` [s] (the step's clock has moved to t + dt already)."""
+    m = model
+    _pump(state.n_fluid, state.ids, m.mass_rate, m.pump_until, state.mass, state.rho,
+          state.t - dt, dt)  # fmt: skip
+
+
+@nb.njit(parallel=True, cache=True)
+def _pump(nf, ids, rate, until, mass, rho, t, dt):
+    for i in nb.prange(nf):
+        k = ids[i]
+        dt_on = min(dt, until[k] - t)
+        if rate[k] != 0.0 and dt_on > 0.0:
+            m = mass[i] + rate[k] * dt_on
+            rho[i] *= m / mass[i]
+            mass[i] = m
 
 
 def fluid_step(
@@ -321,7 +347,8 @@ def fluid_step(
     6. predict    v~ = v + dt/2 a,  rho~ = rho + dt/2 drho   (values at t + dt)
     7. rates      a, drho = fluid_rates(x^{n+1}, v~, rho~); a -= damping v~; zero for the
        buffer rows (their values are imposed)
-    8. half kick  v = v_half + dt/2 a,  rho = rho_half + dt/2 drho;  p = EOS(rho)
+    8. half kick  v = v_half + dt/2 a,  rho = rho_half + dt/2 drho;  a pump's mass, if
+       any (:func:`pump`);  p = EOS(rho)
     9. particle shifting, if on (lagfsi.fluid.shifting; not of buffer rows)
 
     The velocity is the modified velocity Verlet of Groot & Warren 1997 (J. Chem. Phys.

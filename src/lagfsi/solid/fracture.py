@@ -9,8 +9,9 @@ and from then on it has left both families: the bond no longer carries force, th
 correction (K_i^-1, the hourglass moment, the order-2 fit) of both particles is recomputed
 from the bonds they have left, and the pair, now unlinked, only repels on overlap
 (:mod:`lagfsi.solid.contact`), the paper's contact rule for particles that are not fused. A
-particle whose remaining family no longer spans every direction (K_i singular) loses its last
-bonds too: it keeps its mass and momentum and takes part in contact only.
+particle whose remaining family no longer spans every direction (K_i singular, or as good
+as: :data:`MAX_CONDITION`) loses its last bonds too: it keeps its mass and momentum and
+takes part in contact only.
 
 The critical stretch comes from the fracture energy G_c [J/m^2]
 (:mod:`lagfsi.solid.criterion`). The ghosts of a condition at a face
@@ -182,8 +183,14 @@ def _moments(rows, X, volume, offsets, indices, wtab, wcls, E, K, C):
                     C[i, a, b] += c * p
 
 
-#: A family whose shape tensor is this ill-conditioned no longer spans every direction.
-MAX_CONDITION = 1e8
+#: A family whose shape tensor K_i is this ill-conditioned no longer spans every direction.
+#: The families a crack leaves on a lattice of horizon 1.99 dx stay below 7 (a half family
+#: 1.7, a quadrant 1.4, two bonds 45 degrees apart 6.9); two bonds theta apart give about
+#: 4 / theta^2, so 30 is a family within ~21 degrees of a line. Such a family's K_i^-1 makes
+#: its particle many times stiffer than the step was sized for: with 1e8, and still with 100,
+#: particles of a burst ring blew up to 300 m/s in a few steps (docs/validation.md §15); with
+#: 30 and with 10 the fastest fragment moved at the water's own speed (~50 m/s).
+MAX_CONDITION = 30.0
 
 
 @nb.njit(cache=True)
@@ -212,6 +219,8 @@ class Breaker:
     def __init__(self, model) -> None:
         self.model = model
         s0 = model.critical_stretch
+        if model.strength_factor.shape == s0.shape:  # a material's strength_scatter
+            s0 = s0 * model.strength_factor
         self.lim2 = np.where(np.isfinite(s0), (1.0 + s0) ** 2, np.inf)
         if model.ghosts is not None:  # ghosts are no material: negative, none of their
             self.lim2[model.ghosts.idx] = -1.0  # bonds breaks (tested from either end)
@@ -304,6 +313,19 @@ class Breaker:
         new = Family(offsets, indices, wcls, ref, Kinv, C, fit_Minv, fit_order)
         # a singular row with bonds left must lose them; one with none is done
         return new, rows[~ok & (np.diff(offsets)[rows] > 0)]
+
+
+def strength_factors(materials: list, body_of: Array) -> Array:
+    """(N,) each particle's factor on its critical stretch from its material's
+    ``strength_scatter`` w: 1 + w (2U - 1), U uniform on [0, 1) from the material's
+    ``scatter_seed``, drawn in the particles' order within each body (1 without a scatter)."""
+    factor = np.ones(body_of.shape[0])
+    for k, mat in enumerate(materials):
+        sel = np.flatnonzero(body_of == k)
+        if mat.strength_scatter > 0 and sel.size:
+            u = np.random.default_rng(mat.scatter_seed).random(sel.size)
+            factor[sel] = 1.0 + mat.strength_scatter * (2.0 * u - 1.0)
+    return factor
 
 
 def intact_family(model, state) -> Family:

@@ -35,8 +35,22 @@ class ElasticSolid(Options):
         "fracture_energy (a strength sigma ~ E s0)",
         range=POSITIVE,
     )
+    strength_scatter: float = option(
+        0.0,
+        "w, a scatter of the critical stretch: each particle's s0 is s0 (1 + w (2 U - 1)), U "
+        "uniform on [0, 1) drawn from scatter_seed (its bonds break at the smaller of their two "
+        "ends'); a flawless material breaks everywhere at once where its stress is uniform (a "
+        "ring under pressure), a real one first at its weakest point",
+        range=Range(0.0, 0.5, high_open=True),
+    )
+    scatter_seed: int = option(0, "the seed of strength_scatter's draws (the same seed, the "
+                               "same particles: the same strengths)")  # fmt: skip
 
     def check(self) -> None:
+        if self.strength_scatter > 0 and not self.breakable:
+            raise InputError(f"{self.table}.strength_scatter", self.strength_scatter,
+                             "0 for a material that never breaks (give fracture_energy or "
+                             "critical_stretch)")  # fmt: skip
         if self.fracture_energy is not None and self.critical_stretch is not None:
             raise InputError(
                 f"{self.table}.critical_stretch",

@@ -100,6 +100,8 @@ class Model:
     # both (0,) when no material can break
     critical_stretch: Array = field(default_factory=lambda: np.zeros(0))
     fracture_energy: Array = field(default_factory=lambda: np.zeros(0))
+    # (N,) each particle's factor on s0 from its material's strength_scatter (1 without)
+    strength_factor: Array = field(default_factory=lambda: np.zeros(0))
     # (N,) bool: the particle lost a bond to a pre-crack (its face); (0,) without pre-cracks
     precrack_face: Array = field(default_factory=lambda: np.zeros(0, bool))
 
@@ -162,6 +164,8 @@ class Model:
                 s0 = self.critical_stretch[self.body_of == k]
                 if s0.size and np.isfinite(s0[0]):
                     src = f"G_c {mat.fracture_energy:g} J/m^2" if mat.fracture_energy else "given"
+                    if mat.strength_scatter > 0:
+                        src += f", scattered +-{mat.strength_scatter:g}"
                     parts.append(f"{self.body_names[k]} s0 = {s0[0]:.4g} ({src})")
             text += "; bonds break: " + ", ".join(parts)
         if self.rigid:
@@ -398,6 +402,7 @@ class ModelBuilder:
             s0 = [np.inf if not m.breakable else m.critical_stretch or np.nan for m in mats]
             model.critical_stretch = np.array(s0, float)[body_of]
             model.fracture_energy = np.array([m.fracture_energy or np.nan for m in mats])[body_of]
+            model.strength_factor = fracture.strength_factors(mats, body_of)
         self._resolve_conditions(model)
         model.rigid = [rb.resolve(*spec, self.dim) for spec in self.rigid_specs]
         _check_rigid_overlap(model)

@@ -17,8 +17,10 @@ shown.
   held and the lowest that burst (the coupled equilibrium of §5 for a run that burst, since it
   never reaches one; judged, 5 %).
 
-Not here yet: a run past the burst with the water escaping. Fragments of the ring went
-unstable within 0.5 ms of bursting (a particle flew off; the run stops with that message).
+- ``pumped``: water pumped in from 1 atm, no drag, until the ring bursts and on past it
+  while the water escapes (:mod:`.burst_run`): the pressure before the burst against the
+  quasi-static equilibrium of the mass pumped in, the pressure at the first break against p*
+  (judged, 2 % and 5 %), and a movie of the run.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import math
+import os
 import time
 
 import numpy as np
@@ -33,6 +36,7 @@ import numpy as np
 from ..errors import SimulationError
 from ..fluid import WATER
 from ..solid import STEEL, bond_stretches
+from .burst_run import SETTLE, past_burst, plot_pumped
 from .lame import PAPER_DX, PAPER_N_INNER, PAPER_N_WALL, lame, ring_compliance
 from .lame import vessel_equilibrium as coupled_equilibrium
 from .report import CaseResult
@@ -98,7 +102,7 @@ def _sweep(p0s: list[float], workers: int) -> list[dict]:
         return client.gather(client.map(burst_run, p0s, pure=False))
 
 
-def vessel_burst(out_dir: str | None = None, workers: int = 2) -> CaseResult:
+def vessel_burst(out_dir: str | None = None, workers: int = 2, pumped: bool = True) -> CaseResult:
     """The case (module docstring)."""
     start = time.perf_counter()
     res = CaseResult("vessel_burst")
@@ -142,5 +146,42 @@ def vessel_burst(out_dir: str | None = None, workers: int = 2) -> CaseResult:
         0.05,
         f"{note}; {len(runs)} runs on {workers} Dask workers, drag {SWEEP_DRAG:g} 1/s",
     )
+    if pumped:
+        _pumped(res, p_star, out_dir)
     res.wall_time_s = time.perf_counter() - start
     return res
+
+
+def _pumped(res: CaseResult, p_star: float, out_dir: str | None) -> None:
+    """The pumped run past the burst (:mod:`.burst_run`) into ``res``."""
+    run = past_burst(p_star, BREAKABLE_STEEL, A, B, out_dir)
+    s = run["series"]
+    before = (s[:, 3] == 0) & (s[:, 0] > SETTLE)
+    dev = float(np.max(np.abs(s[before, 1] - s[before, 2]))) / p_star if before.any() else math.nan
+    res.parameters["pumped"] = {
+        "mass_rate_kg_per_m_s": run["rate"], "pump_stops_s": run["t_stop"],
+        "first_break_s": run["t_break"], "end_s": float(s[-1, 0]),
+        "water_particles": run["n_fluid"], "bonds_broken_end": int(s[-1, 3]),
+        "wall_s": run["wall_time_s"],
+    }  # fmt: skip
+    res.add("pumped.follows_equilibrium", dev, 0.0, 0.02,
+            "largest |p - p_qs| / p* before the first break (after the first "
+            f"{SETTLE * 1e3:g} ms): p the mean water pressure of the pumped run, p_qs the "
+            "coupled equilibrium of the water pumped in (mass balance, EOS, Lamé)")  # fmt: skip
+    res.add("pumped.burst_pressure", run["p_break"], p_star, 0.05,
+            f"the mean water pressure at the last record before the first break "
+            f"(t = {run['t_break'] * 1e3:.3g} ms; records every 10 fluid steps) against Lamé's "
+            "p*; no drag, the pump's ramp 10 ms against the ring's breathing period ~0.7 ms")  # fmt: skip
+    res.add("pumped.water_escaped", float(s[-1, 4]) / run["n_fluid"], 0.0, None,
+            f"the fraction of the water outside the ring's outer radius at "
+            f"t = {s[-1, 0] * 1e3:.3g} ms: it escapes through the cracks")  # fmt: skip
+    res.add(
+        "pumped.water_mass",
+        run["mass_end"],
+        run["mass_expected"],
+        None,
+        "the water's mass at the end against M0 + Q t_pump (the pump's mass balance)",
+    )
+    if out_dir is not None:
+        res.figures.append(plot_pumped(run, p_star, os.path.join(out_dir, "vessel_pumped.png")))
+        res.figures.append(run["movie"])

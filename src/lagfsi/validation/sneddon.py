@@ -10,6 +10,10 @@
   growth pressure is p s0 / s_max (s_max the most stretched bond at equilibrium, s0 the
   critical stretch that G_c gives), against Irwin's p_c = sqrt(E' G_c / (pi a)) with
   Feddersen's width factor 1 / sqrt(sec(pi a / W)) (judged, 10 %);
+- the pressure at which the crack grows as water is pumped in: a second run of the case,
+  with the same drag and a pump (:func:`lagfsi.fluid.step.pump`) that raises the
+  pressure slowly against the drag's decay (GROWTH_RATE), to the first broken bond: the mean
+  water pressure at the last record before it, against the same p_c (judged, 10 %);
 - the load the water puts on the slot's faces over p times their length (info: 1 for a
   continuum; SPH water one particle thick gives 0.84, hence the slot of three).
 
@@ -19,6 +23,7 @@ Irwin's and Feddersen's formulas for the latter hold. SI units.
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import time
@@ -35,6 +40,10 @@ Array = np.ndarray
 
 #: Fluid steps per convergence check, the relative change of the opening that ends the run.
 BLOCK, TOL = 250, 2e-4
+#: The pumped run (the case itself, with a pump): the rate the pump raises the pressure
+#: [Pa/s] (~300 Pa a fluid step at 10 particles per a, slow against the drag's decay time of
+#: ~400 steps), and fluid steps per record.
+GROWTH_RATE, GROWTH_BLOCK = 1.2e9, 50
 
 
 def sneddon_case(per_a: int | None = None, width_a: float | None = None) -> tuple[Case, dict]:
@@ -116,6 +125,33 @@ def references(geo: dict, p: float, x: Array) -> dict:
     return {"sneddon": sneddon, "fe": fe, "irwin": irwin, "p_c": feddersen}
 
 
+def growth_run(case: Case, geo: dict, max_steps: int = 20_000) -> dict:
+    """The pumped run (module docstring) of ``case``: its water pumped at the mass rate that raises a slot of water (its volume 2a x 3dx, bulk modulus K, Sneddon's
+    volume 2 pi (1 - nu^2) a^2 p / E) by GROWTH_RATE, with the case's drag, until the first
+    bond breaks. Returns the pressure [Pa] at the last record before it, the time [s] and step
+    of the break, the records (t [s], p [Pa]) and the wall time [s]."""
+    d = copy.deepcopy(case.data)
+    a, dx, E, nu = geo["a"], geo["dx"], geo["E"], geo["nu"]
+    body = d["fluid_bodies"][0]
+    liquid = d["liquid"]
+    compliance = 2 * a * 3 * dx / liquid["K"] + 2 * math.pi * (1 - nu**2) * a * a / E  # m^2/Pa
+    body["mass_rate"] = GROWTH_RATE * liquid["rho0"] * compliance  # kg/(m s)
+    sim = Case.from_dict(d).build(log=None)
+    t0 = time.perf_counter()
+    nf = sim.fstate.n_fluid
+    broken_t = sim.solid.state.bond_broken_t
+    rows: list[tuple[float, float]] = []
+    while sim.step < max_steps:
+        sim.run(steps=GROWTH_BLOCK, damping=geo["drag"])
+        if np.isfinite(broken_t).any():
+            break
+        rows.append((sim.t, float(np.mean(sim.fstate.p[:nf]))))
+    broke = bool(np.isfinite(broken_t).any())
+    return {"p": rows[-1][1] if broke and rows else math.nan,
+            "t_break": float(np.min(broken_t)) if broke else math.nan, "step": sim.step,
+            "records": np.array(rows), "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+
+
 def face_load(sim) -> float:
     """The force [N/m] the water puts on the slot's upper half, in +y."""
     upper = sim.solid.model.X[:, 1] > 0
@@ -124,10 +160,11 @@ def face_load(sim) -> float:
 
 def sneddon(
     out_dir: str | None = None, per_a: int | None = None, width_a: float | None = None,
-    tol: float = TOL,
+    tol: float = TOL, growth: bool = True,
 ) -> CaseResult:  # fmt: skip
     """The case (module docstring); ``per_a``, ``width_a``: another resolution and plate
-    (:func:`sneddon_case`), ``tol`` the convergence test (the tests' coarse run)."""
+    (:func:`sneddon_case`), ``tol`` the convergence test (the tests' coarse run); ``growth``:
+    the pumped run too."""
     start = time.perf_counter()
     case, geo = sneddon_case(per_a, width_a)
     res = CaseResult("sneddon")
@@ -166,6 +203,14 @@ def sneddon(
             f"p s0 / s_max (s0 = {s0:.4g}, s_max = {s_max:.4g}: the model is linear until a bond "
             f"breaks) against sqrt(E' G_c / (pi a)) = {ref['irwin']:.4g} Pa over Feddersen's "
             f"sqrt(sec(pi a / W)); {broken} bonds broke in the run")  # fmt: skip
+    if growth:
+        run = growth_run(case, geo)
+        res.parameters["pumped"] = {"rate_Pa_per_s": GROWTH_RATE, "break_step": run["step"],
+                                    "break_t_s": run["t_break"], "wall_s": run["wall_time_s"]}  # fmt: skip
+        res.add("growth_pressure.pumped", run["p"], ref["p_c"], 0.10,
+                f"the mean water pressure at the last record before the first bond broke (step "
+                f"{run['step']}; records every {GROWTH_BLOCK} steps) while a pump raised it by "
+                f"{GROWTH_RATE:.3g} Pa/s with the drag on, against the same p_c")  # fmt: skip
     load = face_load(sim) / (2 * geo["a"])
     res.add("face_load_over_p", load / p, 1.0, None, "the water's force on the slot's upper "
             "face over p times its length 2a")  # fmt: skip

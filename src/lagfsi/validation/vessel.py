@@ -77,13 +77,18 @@ def build_vessel(
     pack: bool | None = None,
     log=None,
     material: ElasticSolid = STEEL,
+    guard: bool = False,
+    mass_rate: float = 0.0,
+    pump_until: float = math.inf,
 ) -> CoupledSimulation:
     """The coupled vessel (module docstring): water at gauge pressure ``p0`` [Pa] inside the
     ring of ``material`` (the paper's steel), plane ``strain`` or ``stress``, coupling
     ``method``, particles on the square ``layout`` "lattice" (the paper's) or on concentric
     circles, "polar" (body-fitted); the disk r <= b is the container the water must stay in
     (a leak check). ``pack``: pack the water against the ring first (default: for the polar
-    layout)."""
+    layout). ``guard``: the fluid's wall guard on the ring's particles too (violent flow at a
+    crack's mouth; CouplingOptions.guard_solid). ``mass_rate`` [kg/(m s)], ``pump_until``
+    [s]: water pumped in (:meth:`~lagfsi.fluid.FluidBuilder.add_fluid_points`)."""
     _, ring = paper_vessel(dx, n_inner, n_wall)
     pts = vessel_points(layout, dx, n_inner, n_wall)
     builder = ring_builder(plane, dx, n_inner, n_wall, material=material, layout=layout)
@@ -94,10 +99,13 @@ def build_vessel(
         water_x, water_volume = pack_water(pts, dx, n_inner * dx, options)
     fb = FluidBuilder(2, dx, WATER)
     fb.add_fluid_points(
-        water_x, water_volume, pressure=lambda x: np.full(len(x), p0), mass_at="initial"
-    )
+        water_x, water_volume, pressure=lambda x: np.full(len(x), p0), mass_at="initial",
+        mass_rate=mass_rate, pump_until=pump_until,
+    )  # fmt: skip
     fluid = fb.build(options, coupled=True)  # no fixed walls: the ring is the only wall
-    options = CouplingOptions(method=method, container=Disk(ring.centre, ring.outer))
+    options = CouplingOptions(
+        method=method, container=Disk(ring.centre, ring.outer), guard_solid=guard
+    )
     return CoupledSimulation(solid, fluid, options, log=log)
 
 
