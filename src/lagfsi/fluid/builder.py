@@ -124,7 +124,7 @@ class FluidBuilder:
                 raise InputError("fluid.pressure", float(p.min()), "pressures above -K")
         ref = np.full(pts.shape[0], self.fluid.rho0) if mass_at == "reference" else rho
         mass = ref * vol
-        rate = mass_rate * mass / mass.sum()
+        rate = mass_rate * mass / mass.sum() if mass_rate > 0 else np.zeros_like(mass)
         self.fluid_parts.append((pts, vel, rho, mass, rate, np.full(pts.shape[0], pump_until)))
         return self
 
