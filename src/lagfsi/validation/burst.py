@@ -26,7 +26,6 @@ shown.
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import math
 import os
 import time
@@ -36,7 +35,7 @@ import numpy as np
 from ..errors import SimulationError
 from ..fluid import WATER
 from ..solid import STEEL, bond_stretches
-from .burst_run import SETTLE, past_burst, plot_pumped
+from .burst_run import SETTLE, _vessel, past_burst, plot_pumped
 from .lame import PAPER_DX, PAPER_N_INNER, PAPER_N_WALL, lame, ring_compliance
 from .lame import vessel_equilibrium as coupled_equilibrium
 from .report import CaseResult
@@ -52,10 +51,6 @@ SWEEP = (0.90, 0.95, 0.98, 1.02, 1.05, 1.10)
 #: The sweep's drag [1/s]: over twice the breathing frequency (~9e3 rad/s), overdamped.
 SWEEP_DRAG = 2e4
 A, B = PAPER_N_INNER * PAPER_DX, (PAPER_N_INNER + PAPER_N_WALL) * PAPER_DX
-
-
-def _vessel():
-    return importlib.import_module("lagfsi.validation.vessel")
 
 
 def lame_burst(s0: float) -> float:

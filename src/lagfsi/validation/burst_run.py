@@ -25,12 +25,11 @@ import os
 import time
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..fluid import WATER
 from ..io import atomic_path
 from ..solid import damage, intact_family
-from .lame import ring_compliance
+from .lame import ring_compliance, vessel_equilibrium
 
 Array = np.ndarray
 
@@ -54,13 +53,17 @@ class QuasiStatic:
     Lamé's compliance c (plane strain), M = rho0 (1 + p/K) pi (a + c p)^2."""
 
     def __init__(self, a: float, b: float, E: float, nu: float) -> None:
-        self.a, self.c = a, ring_compliance(a, b, E, nu, "strain")
+        self.a, self.b, self.E, self.nu = a, b, E, nu
+        self.c = ring_compliance(a, b, E, nu, "strain")
 
     def mass(self, p: float) -> float:
         return WATER.rho0 * (1 + p / WATER.K) * math.pi * (self.a + self.c * p) ** 2
 
     def pressure(self, mass: float) -> float:
-        return brentq(lambda p: self.mass(p) - mass, -0.5 * WATER.K, WATER.K, xtol=1e-6)
+        """The equilibrium pressure [Pa]: §5's for the water that fills the unloaded ring with
+        ``mass`` at gauge p0, rho0 (1 + p0/K) pi a^2 = mass (:func:`.lame.vessel_equilibrium`)."""
+        p0 = WATER.K * (mass / (WATER.rho0 * math.pi * self.a**2) - 1.0)
+        return vessel_equilibrium(self.a, self.b, p0, WATER.K, self.E, self.nu, "strain")[0]
 
 
 def past_burst(p_star: float, material, a: float, b: float, out_dir: str | None) -> dict:
