@@ -15,3 +15,14 @@ def die_once(case_data, folder, run_dir, params, key=""):
             fh.write("1")
         os._exit(1)  # the worker dies mid-run
     return _run_one(case_data, folder, run_dir, params, key)
+
+
+def report_cache(case_data, folder, run_dir, params, key=""):
+    """A run that only says which process ran it and which numba cache that process uses."""
+    import time
+
+    import numba
+
+    time.sleep(0.5)  # long enough for both workers to take runs
+    return {"run": os.path.basename(run_dir), "key": key, **params, "status": "converged",
+            "pid": os.getpid(), "cache": numba.config.CACHE_DIR}  # fmt: skip

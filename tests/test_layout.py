@@ -27,11 +27,20 @@ ALLOWED = {
     "fsi": {"core", "solid", "fluid"},
     "io": set(),
     "case": {"core", "solid", "fluid", "fsi"},
-    "run": {"core", "solid", "fluid", "fsi", "case", "io"},
+    "run": {"core", "solid", "fluid", "fsi", "case", "io", "numba_cache"},
     "validation": {"core", "solid", "fluid", "fsi", "case", "run", "io"},
     "cli": {"core", "solid", "fluid", "fsi", "case", "run", "io", "validation"},
     "errors": set(),
-    "": {"core", "solid", "fluid", "fsi", "case", "run"},  # lagfsi/__init__.py: the public API
+    "numba_cache": set(),  # imported first of all, before numba: imports nothing
+    "": {
+        "core",
+        "solid",
+        "fluid",
+        "fsi",
+        "case",
+        "run",
+        "numba_cache",
+    },  # lagfsi/__init__.py: the public API
 }
 MAX_LINES = 550
 

@@ -279,7 +279,11 @@ def validate(
     default=None,
     help="Local Dask workers (default: one per core).",
 )
-@click.option("--scheduler", default=None, help="Address of an existing Dask scheduler.")
+@click.option(
+    "--scheduler",
+    default=None,
+    help="Address of an existing Dask scheduler (start its workers with LAGFSI_NUMBA_CACHE_SLOTS set: docs/user-guide.md).",
+)
 @click.option("--resume", is_flag=True, help="Skip runs whose results are already complete.")
 def sweep(
     case_file: str,

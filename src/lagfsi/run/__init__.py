@@ -8,9 +8,10 @@ from . import fluid, fsi, solid  # noqa: F401  (each registers its physics with 
 from .common import PhysicsRun, run_case
 from .info import describe_case
 from .live import ViewRequest
-from .sweep import parse_set, read_table
+from .sweep import local_cluster, parse_set, read_table
 from .sweep import sweep as run_sweep
 
 __all__ = [
-    "PhysicsRun", "ViewRequest", "describe_case", "parse_set", "read_table", "run_case", "run_sweep",
+    "PhysicsRun", "ViewRequest", "describe_case", "local_cluster", "parse_set", "read_table",
+    "run_case", "run_sweep",
 ]  # fmt: skip

@@ -34,9 +34,10 @@ import logging
 import os
 import time
 import tomllib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
+from .. import numba_cache
 from ..case import Case
 from ..errors import InputError
 from ..io import write_text_atomic
@@ -185,6 +186,27 @@ def write_results(out_dir: str, rows: list[dict[str, Any]]) -> None:
     write_text_atomic(os.path.join(out_dir, "results.csv"), buf.getvalue())
 
 
+@contextlib.contextmanager
+def local_cluster(workers: int) -> Iterator[Any]:
+    """A Dask client on a ``LocalCluster`` of ``workers`` processes of one thread each, closed
+    on leaving. Each worker compiles into a numba cache of its own (:mod:`lagfsi.numba_cache`:
+    processes compiling into one cache at once can corrupt it)."""
+    from dask.distributed import Client, LocalCluster
+
+    with (
+        numba_cache.for_workers(),
+        LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        yield client
+
+
 def sweep(
     case_file: str,
     settings: dict[str, Sequence[Any]] | None = None,
@@ -197,7 +219,7 @@ def sweep(
     task: Callable[..., dict[str, Any]] = _run_one,
 ) -> list[dict[str, Any]]:
     """Run every combination on Dask; returns the result rows (also written to out_dir)."""
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
 
     say = progress or log.info
     base = Case.load(case_file)  # checks the base case before anything is sent out
@@ -249,61 +271,49 @@ def sweep(
     say(f"sweep: {len(runs)} runs, {len(runs) - len(todo)} already complete, {len(todo)} to run")
     import dask
 
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(dask.config.set({"distributed.scheduler.allowed-failures": 1}))
         if scheduler:
-            client, cluster = Client(scheduler), None
+            client = stack.enter_context(Client(scheduler))
         else:
-            n = workers or max(1, os.cpu_count() or 1)
-            cluster = LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
+            client = stack.enter_context(local_cluster(workers or max(1, os.cpu_count() or 1)))
+        futures = {
+            client.submit(
+                task,
+                cases[k],
+                str(base.folder),
+                run_dirs[k],
+                runs[k],
+                keys[k],
+                key=f"lagfsi-run-{k:04d}-{time.time_ns()}",
+                retries=0,
+            ): k
+            for k in todo
+        }
+        t0 = time.perf_counter()
+        failures = 0
+        for n_done, fut in enumerate(as_completed(futures), start=1):
+            k = futures[fut]
+            try:
+                row = fut.result()
+            except Exception as exc:  # noqa: BLE001 - the worker died twice
+                row = {
+                    "run": os.path.basename(run_dirs[k]),
+                    "key": keys[k],
+                    **runs[k],
+                    "status": "failed",
+                    "error": f"worker lost: {type(exc).__name__}: {exc}",
+                }
+            os.makedirs(run_dirs[k], exist_ok=True)
+            write_text_atomic(
+                os.path.join(run_dirs[k], "sweep_row.json"), json.dumps(row, default=float)
             )
-            client = Client(cluster)
-        try:
-            futures = {
-                client.submit(
-                    task,
-                    cases[k],
-                    str(base.folder),
-                    run_dirs[k],
-                    runs[k],
-                    keys[k],
-                    key=f"lagfsi-run-{k:04d}-{time.time_ns()}",
-                    retries=0,
-                ): k
-                for k in todo
-            }
-            t0 = time.perf_counter()
-            failures = 0
-            for n_done, fut in enumerate(as_completed(futures), start=1):
-                k = futures[fut]
-                try:
-                    row = fut.result()
-                except Exception as exc:  # noqa: BLE001 - the worker died twice
-                    row = {
-                        "run": os.path.basename(run_dirs[k]),
-                        "key": keys[k],
-                        **runs[k],
-                        "status": "failed",
-                        "error": f"worker lost: {type(exc).__name__}: {exc}",
-                    }
-                os.makedirs(run_dirs[k], exist_ok=True)
-                write_text_atomic(
-                    os.path.join(run_dirs[k], "sweep_row.json"), json.dumps(row, default=float)
-                )
-                results = [r for r in results if r["run"] != row["run"]] + [row]
-                results_of_plan[k] = row
-                failures += row["status"] == "failed"
-                write_results(out_dir, results)
-                wall = time.perf_counter() - t0
-                eta = wall / n_done * (len(todo) - n_done)
-                say(f"sweep: {n_done}/{len(todo)} done, {failures} failed, ETA {eta:.0f} s")
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            results = [r for r in results if r["run"] != row["run"]] + [row]
+            results_of_plan[k] = row
+            failures += row["status"] == "failed"
+            write_results(out_dir, results)
+            wall = time.perf_counter() - t0
+            eta = wall / n_done * (len(todo) - n_done)
+            say(f"sweep: {n_done}/{len(todo)} done, {failures} failed, ETA {eta:.0f} s")
     write_results(out_dir, results)
     return [results_of_plan[k] for k in sorted(results_of_plan)]

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..fluid import WATER
+from ..run import local_cluster
 from ..solid import STEEL, bond_stretches
 from .burst_run import SETTLE, _vessel, past_burst, plot_pumped
 from .lame import PAPER_DX, PAPER_N_INNER, PAPER_N_WALL, lame, ring_compliance
@@ -90,10 +91,7 @@ def burst_run(p0: float, layout: str = "polar", drag: float = SWEEP_DRAG,
 
 
 def _sweep(p0s: list[float], workers: int) -> list[dict]:
-    from dask.distributed import Client, LocalCluster
-
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:  # fmt: skip
+    with local_cluster(workers) as client:
         return client.gather(client.map(burst_run, p0s, pure=False))
 
 
