@@ -20,8 +20,8 @@ import os
 # index can end up naming a file that holds the other process's specialisation. A later run
 # then loads the wrong machine code without a word (seen on 2 cores: after two test processes
 # had shared the package's cache, the Turek-Hron FSI1 case from it differed from the same code
-# with a fresh cache by 16 % in u_y(A) at 4 s). With -n 0 the tests use the package's own
-# cache, as every run does.
+# with a fresh cache by 16 % in u_y(A) at 4 s). With -n 0 the tests take a cache slot as any
+# lagfsi process does (lagfsi.numba_cache).
 _WORKER = os.environ.get("PYTEST_XDIST_WORKER")
 if _WORKER:
     _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -41,18 +41,30 @@ def test_living_processes_never_share_a_slot_and_a_freed_one_is_taken_again(tmp_
             p.wait()
 
 
-def test_a_process_given_the_slots_folder_compiles_into_its_slot(tmp_path):
+def _cache_of_a_new_process(**env):
     code = "import lagfsi, numba; print(numba.config.CACHE_DIR)"
-    env = {**os.environ, numba_cache.SLOTS_VARIABLE: str(tmp_path)}
+    env = {k: v for k, v in {**os.environ, **env}.items() if v is not None}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                          check=True)  # fmt: skip
-    assert out.stdout.strip() == str(tmp_path / "slot-0")
+    return out.stdout.strip()
+
+
+def test_a_lagfsi_process_compiles_into_a_slot_of_its_own(tmp_path):
+    given = _cache_of_a_new_process(**{numba_cache.SLOTS_VARIABLE: str(tmp_path)})
+    assert given == str(tmp_path / "slot-0")
+    # by default, under the user's cache folder; a NUMBA_CACHE_DIR of one's own is kept
+    default = _cache_of_a_new_process(NUMBA_CACHE_DIR=None, XDG_CACHE_HOME=str(tmp_path / "c"),
+                                      **{numba_cache.SLOTS_VARIABLE: None})  # fmt: skip
+    assert default == str(tmp_path / "c" / "lagfsi" / "numba" / "slot-0")
+    own = _cache_of_a_new_process(NUMBA_CACHE_DIR=str(tmp_path / "own"),
+                                  **{numba_cache.SLOTS_VARIABLE: None})  # fmt: skip
+    assert own == str(tmp_path / "own")
 
 
 def test_a_sweeps_workers_each_compile_into_a_cache_of_their_own(tmp_path):
     rows = sweep(str(CASES_DIR / "shear.toml"), {"materials.steel.nu": [0.2, 0.25, 0.3, 0.35]},
                  out_dir=str(tmp_path / "sw"), workers=2, task=tasks.report_cache)  # fmt: skip
-    root = numba_cache.default_root()
+    root = numba_cache.workers_root()
     cache_of = {}
     for r in rows:
         assert cache_of.setdefault(r["pid"], r["cache"]) == r["cache"]

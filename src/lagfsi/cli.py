@@ -282,7 +282,7 @@ def validate(
 @click.option(
     "--scheduler",
     default=None,
-    help="Address of an existing Dask scheduler (start its workers with LAGFSI_NUMBA_CACHE_SLOTS set: docs/user-guide.md).",
+    help="Address of an existing Dask scheduler (its workers must not share one NUMBA_CACHE_DIR: docs/user-guide.md).",
 )
 @click.option("--resume", is_flag=True, help="Skip runs whose results are already complete.")
 def sweep(
