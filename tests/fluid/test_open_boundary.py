@@ -17,16 +17,18 @@ DX, H, LX, U = 0.01, 0.1, 0.3, 0.5
 DEPTH = 5 * DX  # 2h + skin h / 2 = 4.25 dx at h = 2 dx
 
 
-def _channel(u=U, viscosity="artificial", velocity=None, shift=0.0) -> FluidSimulation:
-    """A free-slip channel 0.3 x 0.1 m with an inflow (x < 0) and an outflow (x > 0.3 m)."""
-    fl = Fluid(rho0=1000.0, c0=20 * abs(u), nu=1e-4)
+def _channel(u=U, viscosity="artificial", velocity=None, shift=0.0, quiet=False, lx=LX,
+             c0=None, initial=None, pressure=None) -> FluidSimulation:  # fmt: skip
+    """A free-slip channel lx x 0.1 m (default 0.3 m) with an inflow (x < 0) and an outflow
+    (x > lx); ``initial``/``pressure`` fields of the points, else a plug at u."""
+    fl = Fluid(rho0=1000.0, c0=c0 or 20 * abs(u), nu=1e-4)
     b = FluidBuilder(2, DX, fl)
-    b.add_fluid(Box((0, 0), (LX, H)), velocity=[u, 0.0])
+    b.add_fluid(Box((0, 0), (lx, H)), velocity=initial or [u, 0.0], pressure=pressure)
     b.add_inflow("in", (-DEPTH, 0), (0, H), "+x", velocity if velocity else [u, 0.0])
-    b.add_outflow("out", (LX, 0), (LX + DEPTH, H), "+x")
+    b.add_outflow("out", (lx, 0), (lx + DEPTH, H), "+x", non_reflecting=quiet)
     t = 3 * DX
-    b.add_wall("bottom", Box((-DEPTH - t, -t), (LX + DEPTH + t, 0)))
-    b.add_wall("top", Box((-DEPTH - t, H), (LX + DEPTH + t, H + t)))
+    b.add_wall("bottom", Box((-DEPTH - t, -t), (lx + DEPTH + t, 0)))
+    b.add_wall("top", Box((-DEPTH - t, H), (lx + DEPTH + t, H + t)))
     return FluidSimulation(b.build(FluidOptions(viscosity=viscosity, shift=shift)), log=None)
 
 
@@ -77,8 +79,9 @@ def test_thekernel_fit_is_exact_for_a_linear_field_and_shepard_for_a_constant():
     assert lone.tolist() == [[9.0, 9.0]]
 
 
-def test_a_plug_flow_carries_rho_u_h_through_and_no_particle_is_doubled_or_lost():
-    sim = _channel()
+@pytest.mark.parametrize("quiet", [False, True])  # prescribed pressure, non-reflecting
+def test_a_plug_flow_carries_rho_u_h_through_and_no_particle_is_doubled_or_lost(quiet):
+    sim = _channel(quiet=quiet)
     m0 = sim.fluid_mass()
     n0 = int(np.sum(sim.state.zone == 0))
     t_end = 0.3  # the fluid moves 0.15 m: half the channel, 15 layers in and out
@@ -132,13 +135,44 @@ def test_buffer_rows_keep_their_imposed_velocity_with_shifting_and_viscosity():
     assert np.array_equal(st.v[: st.n_fluid][buf], np.tile([U, 0.0], (buf.sum(), 1)))
 
 
-def test_a_restart_continues_bit_for_bit_while_rows_come_and_go():
-    whole = _channel()
+def test_a_sound_pulse_leaves_through_a_non_reflecting_outflow_and_returns_from_a_prescribed_pressure():
+    # a plane pulse running +x (u' = A g(x - x0), p' = rho0 c0 u') in still water reaches the
+    # outflow at t = 0.6 m / c0; by 2 x 0.6 m / c0 a prescribed pressure has sent it back
+    # inverted (the reflection coefficient of a pressure-release end is -1), while the
+    # non-reflecting one lets it out
+    c0, amp, x0, width, lx = 20.0, 0.02, 0.4, 0.05, 1.0
+
+    def g(X):
+        return np.exp(-0.5 * ((X[:, 0] - x0) / width) ** 2)
+
+    def initial(X):
+        return np.stack([amp * g(X), np.zeros(len(X))], 1)
+
+    def pressure(X):
+        return 1000.0 * c0 * amp * g(X)
+
+    peak = 1000.0 * c0 * amp
+    seen = {}
+    for quiet in (False, True):
+        sim = _channel(u=0.0, velocity=[0.0, 0.0], quiet=quiet, lx=lx, c0=c0,
+                       initial=initial, pressure=pressure)  # fmt: skip
+        sim.run(t_end=2 * (lx - x0) / c0)
+        st = sim.state
+        dom = (st.zone == 0) & (st.x[: st.n_fluid, 0] < 0.8)  # the pulse's way back
+        p = st.p[: st.n_fluid][dom]
+        seen[quiet] = (p.min() / peak, np.abs(p).max() / peak)
+    assert seen[False][0] < -0.6  # returned, inverted, most of it
+    assert seen[True][1] < 0.1  # what comes back from the non-reflecting outflow
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_a_restart_continues_bit_for_bit_while_rows_come_and_go(quiet):
+    whole = _channel(quiet=quiet)
     whole.run(steps=120)
-    half = _channel()
+    half = _channel(quiet=quiet)
     half.run(steps=60)
     data = {k: np.array(v, copy=True) for k, v in half.checkpoint().items()}
-    resumed = _channel()
+    resumed = _channel(quiet=quiet)
     resumed.restore(data)
     resumed.run(steps=60)
     assert whole.state.n_fluid != half.model.n_fluid or whole.state.next_id > half.model.n_fluid
@@ -176,6 +210,19 @@ def test_an_inflow_velocity_of_the_wrong_shape_or_a_reused_name_is_refused():
     b.add_inflow("in", (-0.05, 0), (0, H), "+x", lambda X, t: np.zeros((len(X), 3)))
     with pytest.raises(InputError, match="finite velocities of shape"):
         b.build()
+
+
+def test_a_non_reflecting_outflow_needs_an_inflow_and_an_inflow_cannot_be_one():
+    b = FluidBuilder(2, DX, Fluid(rho0=1000.0, c0=10.0))
+    b.add_fluid(Box((0, 0), (LX, H)))
+    b.add_outflow("out", (LX, 0), (LX + DEPTH, H), "+x", non_reflecting=True)
+    with pytest.raises(InputError, match="outflow\\[out\\].non_reflecting") as exc:
+        b.build()
+    assert "an inflow in the same fluid" in str(exc.value)
+    from lagfsi.fluid.open_boundary import make_boundary
+
+    with pytest.raises(InputError, match="inflow\\[in\\].non_reflecting"):
+        make_boundary("in", True, (-DEPTH, 0), (0, H), "+x", DX, DEPTH, lambda X, t: X, 0.0, True)
 
 
 def test_the_repulsive_coupling_refuses_open_boundaries():

@@ -181,6 +181,10 @@ class OutflowSpec(Options):
     upper: Vec = option(doc="its upper corner (depth as an inflow's)", unit="m")
     direction: str = option(doc="the flow's direction out of the domain: '+x', '-x', ...")
     pressure: float = option(0.0, "the gauge pressure the flow leaves at", unit="Pa")
+    non_reflecting: bool = option(
+        False, "sound leaves instead of returning: the pressure of a plane wave leaving, about "
+        "`pressure` (needs an inflow; false: the pressure prescribed, which reflects sound)",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -287,7 +291,7 @@ class FluidCase(Case):
             field = f"case.outflow[{k}]"
             lo = vector(f"{field}.lower", o.lower, dim, "numbers")
             hi = vector(f"{field}.upper", o.upper, dim, "numbers")
-            b.add_outflow(o.name, lo, hi, o.direction, o.pressure)
+            b.add_outflow(o.name, lo, hi, o.direction, o.pressure, o.non_reflecting)
         return b
 
     def _velocity_field(self, body: FluidBodySpec, field: str, dim: int):

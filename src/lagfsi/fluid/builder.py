@@ -45,7 +45,8 @@ class FluidBuilder:
         self.tanks: list[tuple[Array, Array, int | None, bool]] = []
         self.lower = np.zeros(dim)
         self.period = np.zeros(dim)
-        self.open: list[tuple] = []  # (name, inflow, lower, upper, direction, velocity, pressure)
+        #: (name, inflow, lower, upper, direction, velocity, pressure, non_reflecting)
+        self.open: list[tuple] = []
 
     def add_fluid(
         self,
@@ -141,17 +142,19 @@ class FluidBuilder:
                 raise InputError(f"inflow[{name}].velocity", velocity,
                                  f"{self.dim} finite numbers (m/s) or a function (points, t)")  # fmt: skip
             velocity = lambda X, t, vel=vel: np.tile(vel, (X.shape[0], 1))  # noqa: E731
-        return self._add_open(name, True, lower, upper, direction, velocity, 0.0)
+        return self._add_open(name, True, lower, upper, direction, velocity, 0.0, False)
 
     def add_outflow(
-        self, name: str, lower, upper, direction: str, pressure: float = 0.0
-    ) -> FluidBuilder:
+        self, name: str, lower, upper, direction: str, pressure: float = 0.0,
+        non_reflecting: bool = False,
+    ) -> FluidBuilder:  # fmt: skip
         """An outflow buffer filling the box [lower, upper] [m], the flow leaving the domain
         along ``direction`` through the box's upstream face, at the gauge ``pressure`` [Pa]
-        (lagfsi.fluid.open_boundary); depth as for :meth:`add_inflow`."""
-        return self._add_open(name, False, lower, upper, direction, None, pressure)
+        (lagfsi.fluid.open_boundary); depth as for :meth:`add_inflow`. ``non_reflecting``:
+        sound leaves instead of returning (the fluid needs an inflow then)."""
+        return self._add_open(name, False, lower, upper, direction, None, pressure, non_reflecting)
 
-    def _add_open(self, name, inflow, lower, upper, direction, velocity, pressure):
+    def _add_open(self, name, inflow, lower, upper, direction, velocity, pressure, quiet):
         if any(o[0] == name for o in self.open):
             raise InputError("open_boundary.name", name, "a name not used by another one")
         for field_, value in (("lower", lower), ("upper", upper)):
@@ -159,7 +162,7 @@ class FluidBuilder:
             if arr.shape != (self.dim,) or not np.all(np.isfinite(arr)):
                 raise InputError(f"{'inflow' if inflow else 'outflow'}[{name}].{field_}", value,
                                  f"{self.dim} finite coordinates (m)")  # fmt: skip
-        self.open.append((name, inflow, lower, upper, direction, velocity, pressure))
+        self.open.append((name, inflow, lower, upper, direction, velocity, pressure, quiet))
         return self
 
     def add_wall(self, name: str, shape, velocity=None) -> FluidBuilder:
@@ -242,8 +245,13 @@ class FluidBuilder:
         h_dx = opts.h_ratio(self.dim, coupled)
         h = h_dx * self.dx
         depth = min_layers(h_dx, opts.skin) * self.dx
-        boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p)
-                      for n, i, lo, hi, d, v, p in self.open]  # fmt: skip
+        boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p, quiet)
+                      for n, i, lo, hi, d, v, p, quiet in self.open]  # fmt: skip
+        quiet = [b for b in boundaries if b.non_reflecting]
+        if quiet and not any(b.inflow for b in boundaries):
+            raise InputError(f"outflow[{quiet[0].name}].non_reflecting", True,
+                             "false, or an inflow in the same fluid (what the inflows bring in "
+                             "is the outflow's reference)")  # fmt: skip
         parts = list(self.fluid_parts)
         zone = [np.zeros(f[0].shape[0], np.int8) for f in parts]
         for k, bd in enumerate(boundaries):

@@ -15,6 +15,19 @@ values are imposed, not integrated:
   inverse EOS); the velocity along the axis is the domain's at the mirror point (zero normal
   gradient), the transverse components zero (a buffer particle feels no wall, and a vortex
   leaving would otherwise carry it into one).
+- **non-reflecting outflow** (``non_reflecting``): a prescribed pressure reflects sound (a
+  wave returns inverted), so a channel between a velocity inlet and such an outlet is a
+  quarter-wave resonator, f = c0 / (4 L), which a weakly compressible fluid's low c0 puts
+  near the time scales of the flow and of a structure in it. A non-reflecting outflow's
+  pressure is instead that of a plane wave leaving (p' = rho0 c0 u', the 1-D characteristic
+  condition; Poinsot & Lele 1992, J. Comput. Phys. 101:104):
+
+      p_b = p_out + rho0 c0 (u_n - U_in),
+
+  u_n the buffer's mean outward velocity (of its fitted values), U_in the volume the inflows
+  bring in per second per unit of outflow area (their prescribed normal velocities' means
+  times their areas, over the outflows' total area). A nearly incompressible flow, however
+  it speeds up, leaves at U_in and so at p_out; only sound changes the pressure, and leaves.
 
 Particles change zone by their position, every step: a buffer particle that crosses the
 inflow plane joins the domain and owes a new buffer particle a buffer length L upstream (at
@@ -56,7 +69,8 @@ class OpenBoundary:
     ``box``: the buffer, whose length along ``axis`` is L = ``layers`` dx; ``sign`` +1 or -1:
     the direction of the flow through the plane along ``axis`` (into the domain at an inflow,
     out of it at an outflow). The plane is the box's downstream face for an inflow, its
-    upstream face for an outflow. ``velocity`` (inflow) [m/s], ``pressure`` (outflow) [Pa].
+    upstream face for an outflow. ``velocity`` (inflow) [m/s], ``pressure`` (outflow) [Pa],
+    ``non_reflecting`` (outflow): the plane-wave condition instead of the pressure alone.
     """
 
     name: str
@@ -67,6 +81,13 @@ class OpenBoundary:
     layers: int
     velocity: Callable[[Array, float], Array] | None = None
     pressure: float = 0.0
+    non_reflecting: bool = False
+
+    @property
+    def area(self) -> float:
+        """The buffer's cross-section [m^2; m in 2-D]: its extent across ``axis``."""
+        return math.prod(hi - lo for d, (lo, hi) in enumerate(zip(self.box.lower, self.box.upper,
+                                                                    strict=True)) if d != self.axis)  # fmt: skip
 
     @property
     def plane(self) -> float:
@@ -77,6 +98,8 @@ class OpenBoundary:
     def describe(self) -> str:
         side = f"{'+' if self.sign > 0 else '-'}{AXES[self.axis]}"
         what = "inflow" if self.inflow else f"outflow at {self.pressure:g} Pa"
+        if self.non_reflecting:
+            what = "non-reflecting " + what
         return f"{what} {self.name!r} ({side} through {AXES[self.axis]} = {self.plane:g} m, {self.layers} layers)"
 
     def prescribed_velocity(self, points: Array, t: float) -> Array:
@@ -104,7 +127,8 @@ def parse_direction(field: str, direction: str, dim: int) -> tuple[int, int]:
 
 
 def make_boundary(name: str, inflow: bool, lower, upper, direction: str, dx: float,
-                  min_depth: float, velocity=None, pressure: float = 0.0) -> OpenBoundary:  # fmt: skip
+                  min_depth: float, velocity=None, pressure: float = 0.0,
+                  non_reflecting: bool = False) -> OpenBoundary:  # fmt: skip
     """An :class:`OpenBoundary` with its inputs checked: the box [lower, upper] [m] a whole
     number of layers of ``dx`` [m] deep along ``direction`` and at least ``min_depth`` [m]."""
     what = "inflow" if inflow else "outflow"
@@ -124,7 +148,10 @@ def make_boundary(name: str, inflow: bool, lower, upper, direction: str, dx: flo
         raise InputError(f"inflow[{name}].velocity", velocity, "a function velocity(points, t)")
     if not np.isfinite(pressure):
         raise InputError(f"outflow[{name}].pressure", pressure, "a finite pressure in Pa")
-    return OpenBoundary(name, inflow, box, axis, sign, layers, velocity, float(pressure))
+    if non_reflecting and inflow:
+        raise InputError(f"inflow[{name}].non_reflecting", non_reflecting, "false (outflows only)")
+    return OpenBoundary(name, inflow, box, axis, sign, layers, velocity, float(pressure),
+                        bool(non_reflecting))  # fmt: skip
 
 
 class Zones:
@@ -301,6 +328,7 @@ def impose(model, state) -> None:
     zone = state.zone
     x = state.x[:nf]
     domain = zone == 0
+    u_in = None  # what the inflows bring per unit of outflow area [m/s], once needed
     for k, bd in enumerate(zn.boundaries):
         rows = np.flatnonzero(zone == k + 1)
         if rows.size == 0:
@@ -331,9 +359,32 @@ def impose(model, state) -> None:
             # (a vortex leaving) would carry it into one
             state.v[rows] = 0.0
             state.v[rows, a] = out[:, a]
-            state.rho[rows] = f.density(bd.pressure + f.p_background)
+            p_out = bd.pressure
+            if bd.non_reflecting:
+                u_in = inflow_velocity(zn, state) if u_in is None else u_in
+                p_out += f.rho0 * f.c0 * (zn.sign[k] * out[:, a].mean() - u_in)
+            state.rho[rows] = f.density(p_out + f.p_background)
     held = np.flatnonzero(zone)
     state.p[held] = f.pressure(state.rho[held])
+
+
+def inflow_velocity(zn: Zones, state) -> float:
+    """U_in [m/s]: the volume that the inflows bring in per second (each its buffer rows' mean
+    prescribed velocity into the domain times its area) over the outflows' total area
+    (module docstring)."""
+    q, outflow_area = 0.0, 0.0
+    for k, bd in enumerate(zn.boundaries):
+        if not bd.inflow:
+            outflow_area += bd.area
+            continue
+        rows = np.flatnonzero(state.zone == k + 1)
+        if rows.size:
+            q += (
+                zn.sign[k]
+                * bd.prescribed_velocity(state.x[rows], state.t)[:, bd.axis].mean()
+                * bd.area
+            )
+    return q / outflow_area
 
 
 def hold(state) -> None:
