@@ -86,8 +86,8 @@ class OpenBoundary:
     @property
     def area(self) -> float:
         """The buffer's cross-section [m^2; m in 2-D]: its extent across ``axis``."""
-        return math.prod(hi - lo for d, (lo, hi) in enumerate(zip(self.box.lower, self.box.upper,
-                                                                    strict=True)) if d != self.axis)  # fmt: skip
+        extent = np.asarray(self.box.upper) - np.asarray(self.box.lower)
+        return float(np.prod(np.delete(extent, self.axis)))
 
     @property
     def plane(self) -> float:
