@@ -16,6 +16,10 @@ The root is ``$LAGFSI_NUMBA_CACHE_SLOTS`` when set, else ``~/.cache/lagfsi/numba
 starts beside each other (a Dask sweep's workers) are given ``LAGFSI_NUMBA_CACHE_SLOTS``
 (:func:`for_workers`), so that they do not inherit one folder between them.
 
+A process *forked* from a lagfsi process (multiprocessing's "fork" start method, Linux's
+default before Python 3.14) inherits its parent's slot and lock with numba already set up:
+start such processes with "spawn" (as Dask and ``lagfsi sweep`` do).
+
 This module imports nothing from numba: :func:`claim_from_environment` must run before numba
 reads its settings (``lagfsi/__init__.py`` calls it first of all).
 """
