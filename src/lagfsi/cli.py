@@ -154,7 +154,7 @@ def cases(copy_to: str | None) -> None:
 @click.option(
     "--full",
     is_flag=True,
-    help="Run the whole validation suite (about 95 minutes on 2 cores) but the cases of over "
+    help="Run the whole validation suite (about 45 minutes on 2 cores) but the cases of over "
     "an hour (Turek & Hron FSI2 and FSI3), which run by name.",
 )
 @click.option(
