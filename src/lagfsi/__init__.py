@@ -23,8 +23,8 @@ import os as _os
 # little here. Set OMP_WAIT_POLICY yourself (before importing lagfsi) to override.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-# A worker process that lagfsi started (a sweep's) takes a numba cache of its own, before
-# numba reads its settings: two processes compiling into one cache can corrupt it.
+# Every lagfsi process takes a numba cache slot of its own, before numba reads its settings:
+# two processes compiling into one cache can corrupt it (lagfsi.numba_cache).
 from . import numba_cache as _numba_cache  # noqa: E402
 
 _numba_cache.claim_from_environment()

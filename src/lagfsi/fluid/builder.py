@@ -154,7 +154,7 @@ class FluidBuilder:
         sound leaves instead of returning (the fluid needs an inflow then)."""
         return self._add_open(name, False, lower, upper, direction, None, pressure, non_reflecting)
 
-    def _add_open(self, name, inflow, lower, upper, direction, velocity, pressure, quiet):
+    def _add_open(self, name, inflow, lower, upper, direction, velocity, pressure, non_reflecting):
         if any(o[0] == name for o in self.open):
             raise InputError("open_boundary.name", name, "a name not used by another one")
         for field_, value in (("lower", lower), ("upper", upper)):
@@ -162,7 +162,9 @@ class FluidBuilder:
             if arr.shape != (self.dim,) or not np.all(np.isfinite(arr)):
                 raise InputError(f"{'inflow' if inflow else 'outflow'}[{name}].{field_}", value,
                                  f"{self.dim} finite coordinates (m)")  # fmt: skip
-        self.open.append((name, inflow, lower, upper, direction, velocity, pressure, quiet))
+        self.open.append(
+            (name, inflow, lower, upper, direction, velocity, pressure, non_reflecting)
+        )
         return self
 
     def add_wall(self, name: str, shape, velocity=None) -> FluidBuilder:
@@ -245,11 +247,11 @@ class FluidBuilder:
         h_dx = opts.h_ratio(self.dim, coupled)
         h = h_dx * self.dx
         depth = min_layers(h_dx, opts.skin) * self.dx
-        boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p, quiet)
-                      for n, i, lo, hi, d, v, p, quiet in self.open]  # fmt: skip
-        quiet = [b for b in boundaries if b.non_reflecting]
-        if quiet and not any(b.inflow for b in boundaries):
-            raise InputError(f"outflow[{quiet[0].name}].non_reflecting", True,
+        boundaries = [make_boundary(n, i, lo, hi, d, self.dx, depth, v, p, nr)
+                      for n, i, lo, hi, d, v, p, nr in self.open]  # fmt: skip
+        non_reflecting = [b for b in boundaries if b.non_reflecting]
+        if non_reflecting and not any(b.inflow for b in boundaries):
+            raise InputError(f"outflow[{non_reflecting[0].name}].non_reflecting", True,
                              "false, or an inflow in the same fluid (what the inflows bring in "
                              "is the outflow's reference)")  # fmt: skip
         parts = list(self.fluid_parts)
