@@ -6,7 +6,7 @@ import math
 import tomllib
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import lagfsi as lf
@@ -92,6 +92,7 @@ numbers = st.one_of(
 
 @settings(max_examples=200, deadline=None)
 @given(numbers, numbers, numbers)
+@example(5e-324, 0.0, 1.0)  # a subnormal E: G = E / 2 underflows to 0
 def test_material_is_valid_or_refused(E, nu, rho):
     try:
         m = lf.ElasticSolid(E=E, nu=nu, rho=rho)

@@ -47,6 +47,11 @@ class ElasticSolid(Options):
                                "same particles: the same strengths)")  # fmt: skip
 
     def check(self) -> None:
+        moduli = (self.lam, self.G, self.K)
+        if not (self.G > 0 and all(math.isfinite(v) for v in moduli)):  # E's float limits
+            raise InputError(f"{self.table}.E", self.E,
+                             f"a modulus whose lambda, G, K are finite and G > 0 at nu = "
+                             f"{self.nu:g} (they are {moduli})")  # fmt: skip
         if self.strength_scatter > 0 and not self.breakable:
             raise InputError(f"{self.table}.strength_scatter", self.strength_scatter,
                              "0 for a material that never breaks (give fracture_energy or "
