@@ -115,6 +115,13 @@ def test_periodic_rows_judge_the_issue_targets_on_a_synthetic_fsi2_history():
     assert not bad.quantities["uy.amplitude"].passed
 
 
+def _channel(d: dict) -> tuple:
+    """What the three cases share of their walls: the cylinder, and the channel walls' faces
+    (their depth follows each case's kernel support)."""
+    walls = {w["name"]: w["shape"] for w in d["walls"]}
+    return walls["cylinder"], walls["bottom"]["upper"][1], walls["top"]["lower"][1]
+
+
 def test_fsi2_case_file_is_fsi1_with_a_heavy_flag_and_a_fast_flow():
     from lagfsi.case import Case
     from lagfsi.validation.cases import data as builtin
@@ -122,7 +129,7 @@ def test_fsi2_case_file_is_fsi1_with_a_heavy_flag_and_a_fast_flow():
     one, two = builtin("turek_hron_fsi1"), builtin("turek_hron_fsi2")
     assert two["materials"]["flag"]["rho"] == 10 * one["materials"]["flag"]["rho"] == 1e4
     assert two["materials"]["flag"]["E"] == one["materials"]["flag"]["E"] == 2 * 0.5e6 * 1.4
-    assert two["bodies"] == one["bodies"] and two["walls"] == one["walls"]
+    assert two["bodies"] == one["bodies"] and _channel(two) == _channel(one)
     spec = Case.from_dict(two).spec
     assert spec.liquid.c0 >= 10 * 1.5  # 10 x the peak inflow of mean 1 m/s
     assert "4*1.5*y*(0.41-y)/0.41**2" in two["inflow"][0]["velocity_field"][0]
@@ -136,7 +143,7 @@ def test_fsi3_case_file_is_fsi1_with_a_stiff_flag_and_a_faster_flow():
     one, three = builtin("turek_hron_fsi1"), builtin("turek_hron_fsi3")
     assert three["materials"]["flag"]["rho"] == one["materials"]["flag"]["rho"] == 1e3
     assert three["materials"]["flag"]["E"] == pytest.approx(2 * 2.0e6 * 1.4, rel=1e-12)
-    assert three["bodies"] == one["bodies"] and three["walls"] == one["walls"]
+    assert three["bodies"] == one["bodies"] and _channel(three) == _channel(one)
     assert three["coupling"] == one["coupling"]  # a flag as light as the water, as FSI1's
     assert Case.from_dict(three).spec.liquid.c0 >= 10 * 3.0
     assert "4*3.0*y*(0.41-y)/0.41**2" in three["inflow"][0]["velocity_field"][0]
