@@ -150,15 +150,21 @@ def test_fsi3_case_file_is_fsi1_with_a_stiff_flag_and_a_faster_flow():
 
 
 @pytest.mark.slow
-def test_fsi2_case_runs_and_the_drag_grows_with_the_ramped_inflow():
+def test_fsi2_case_runs_and_the_drag_grows_with_the_ramped_inflow(tmp_path):
     """A coarse look, not the benchmark (`lagfsi validate turek_hron_fsi2`): the drag on
-    cylinder + flag grows as the inflow ramps up, the flag holds (point A within 1 mm)."""
+    cylinder + flag grows as the inflow ramps up, the flag holds (point A within 1 mm); the
+    samples saved as they go hold the whole history."""
     from lagfsi.validation.turek_hron_fsi import fsi_series
 
-    r = fsi_series("turek_hron_fsi2", t_end=0.5, sample_dt=0.05)
+    saved = tmp_path / "series.npz"
+    r = fsi_series("turek_hron_fsi2", t_end=0.5, sample_dt=0.05, save=str(saved))
     assert r["n_solid"] == 72 * 4
     assert np.all(np.diff(r["force"][:, 0]) > 0.0) and r["force"][0, 0] > 0.0
     assert np.abs(r["disp"]).max() < 1e-3
+    with np.load(saved) as f:
+        assert f["t"].shape == (10,) and f["t"][-1] == pytest.approx(0.5, abs=1e-3)
+        np.testing.assert_array_equal(f["disp"], r["disp"])
+        np.testing.assert_array_equal(f["force"], r["force"])
 
 
 @pytest.mark.slow

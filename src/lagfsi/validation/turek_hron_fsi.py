@@ -221,9 +221,11 @@ def turek_hron_periodic(name: str, ref: dict, window: float, sample_dt: float,
                         out_dir: str | None = None) -> CaseResult:  # fmt: skip
     """Run the periodic case file ``name`` from rest, sampled every ``sample_dt`` [s], and
     judge its last ``window`` [s] (:func:`periodic_result`); with ``out_dir`` the history
-    beside the reference bands (``name``.png)."""
+    beside the reference bands (``name``.png), and the samples saved there as the run goes
+    (``name``_series.npz: t, disp, force; what a run that stops early leaves)."""
     t0 = time.perf_counter()
-    r = fsi_series(name, sample_dt=sample_dt)
+    save = None if out_dir is None else os.path.join(out_dir, f"{name}_series.npz")
+    r = fsi_series(name, sample_dt=sample_dt, save=save)
     res = periodic_result(name, ref, r, window)
     res.parameters = {
         "dx": r["dx"], "particles_across_flag": r["across"], "c0": r["c0"],
