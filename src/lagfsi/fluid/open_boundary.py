@@ -156,7 +156,8 @@ def make_boundary(name: str, inflow: bool, lower, upper, direction: str, dx: flo
 
 class Zones:
     """The open boundaries of a model as the kernels take them: per boundary its axis, sign,
-    plane [m], depth L [m], inflow flag and the box's transverse bounds (nb, dim) [m]."""
+    plane [m], depth L [m], inflow flag and the box's transverse bounds (nb, dim) [m]; and the
+    outflows' total cross-section [m^2; m in 2-D]."""
 
     def __init__(self, boundaries: list[OpenBoundary], dx: float) -> None:
         self.boundaries = boundaries
@@ -169,6 +170,7 @@ class Zones:
         dim = len(boundaries[0].box.lower) if nbd else 1
         self.lower = np.array([b.box.lower for b in boundaries], np.float64).reshape(nbd, dim)
         self.upper = np.array([b.box.upper for b in boundaries], np.float64).reshape(nbd, dim)
+        self.outflow_area = sum(b.area for b in boundaries if not b.inflow)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -328,8 +330,12 @@ def impose(model, state) -> None:
     zone = state.zone
     x = state.x[:nf]
     domain = zone == 0
-    u_in = None  # what the inflows bring per unit of outflow area [m/s], once needed
-    for k, bd in enumerate(zn.boundaries):
+    # The inflows first: a non-reflecting outflow's reference U_in is the volume they bring in
+    # per second, q, over the outflows' total area (module docstring).
+    order = sorted(range(len(zn.boundaries)), key=lambda k: not zn.boundaries[k].inflow)
+    q = 0.0  # [m^3/s; m^2/s in 2-D]
+    for k in order:
+        bd = zn.boundaries[k]
         rows = np.flatnonzero(zone == k + 1)
         if rows.size == 0:
             continue
@@ -351,6 +357,7 @@ def impose(model, state) -> None:
                        model.options.kernel_kind, 1, out)  # fmt: skip
             state.v[rows] = bd.prescribed_velocity(xb, state.t)
             state.rho[rows] = f.density(out[:, 0])
+            q += zn.sign[k] * state.v[rows, a].mean() * bd.area
         else:
             out = state.v[rows].copy()
             kernel_fit(xb, xm, x[src], np.ascontiguousarray(state.v[src]), vols, model.h,
@@ -361,30 +368,11 @@ def impose(model, state) -> None:
             state.v[rows, a] = out[:, a]
             p_out = bd.pressure
             if bd.non_reflecting:
-                u_in = inflow_velocity(zn, state) if u_in is None else u_in
+                u_in = q / zn.outflow_area
                 p_out += f.rho0 * f.c0 * (zn.sign[k] * out[:, a].mean() - u_in)
             state.rho[rows] = f.density(p_out + f.p_background)
     held = np.flatnonzero(zone)
     state.p[held] = f.pressure(state.rho[held])
-
-
-def inflow_velocity(zn: Zones, state) -> float:
-    """U_in [m/s]: the volume that the inflows bring in per second (each its buffer rows' mean
-    prescribed velocity into the domain times its area) over the outflows' total area
-    (module docstring)."""
-    q, outflow_area = 0.0, 0.0
-    for k, bd in enumerate(zn.boundaries):
-        if not bd.inflow:
-            outflow_area += bd.area
-            continue
-        rows = np.flatnonzero(state.zone == k + 1)
-        if rows.size:
-            q += (
-                zn.sign[k]
-                * bd.prescribed_velocity(state.x[rows], state.t)[:, bd.axis].mean()
-                * bd.area
-            )
-    return q / outflow_area
 
 
 def hold(state) -> None:
