@@ -10,7 +10,9 @@ them, with the same versions (its summary numbers agree to all 17 digits; the ca
 traced). Retaken on that AMD EPYC when the bond loops took LLVM's fast-math flags
 (lagfsi.solid.correspondence.FAST): the four runs with a correspondence solid moved by at most
 1.6e-14 in their summary numbers, the others not at all. The two fluid runs retaken when
-the 2-D fluid default became h = 2 dx (docs/design-notes.md). So a checksum
+the 2-D fluid default became h = 2 dx (docs/design-notes.md); the Poiseuille run again when
+the corrector stopped resetting a summation density to its pre-step value (its positions and
+velocities bit for bit the same, its stored density and pressure now the sums). So a checksum
 that differs under the same versions is compared with the stored summary numbers to 1e-12, with
 a warning; under other versions (a new compiler may reorder a sum) to 1e-9.
 """

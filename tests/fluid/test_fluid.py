@@ -6,7 +6,7 @@ import numba
 import numpy as np
 import pytest
 
-from lagfsi.core.geometry import Box, Disk
+from lagfsi.core.geometry import Box, Disk, fill
 from lagfsi.core.kernels import kernel_w
 from lagfsi.core.neighbors import brute_force_csr_periodic, neighbor_csr_periodic
 from lagfsi.errors import InputError, SimulationError
@@ -254,6 +254,14 @@ def test_find_leaks_depth():
     assert idx.tolist() == [1, 2, 3]
 
 
+def _disk_wall(dx: float, centre) -> object:
+    """A fluid model with a wall disk of radius 0.05 m at ``centre`` on the lattice."""
+    b = FluidBuilder(2, dx, FLUID)
+    b.add_fluid(Box((0.0, 0.0), (0.1, 0.1)))
+    b.add_wall("cylinder", Disk(tuple(centre), 0.05))
+    return b.build(FluidOptions(), coupled=False)
+
+
 def test_a_notch_of_a_staircase_wall_is_not_a_leak():
     """A disk of wall particles on the lattice is a staircase: a particle pressed into one of
     its notches is inside the disk by 0.45 dx but in no wall particle's cell, 0.71 dx from the
@@ -261,10 +269,7 @@ def test_a_notch_of_a_staircase_wall_is_not_a_leak():
     is a leak. Brute force: a point is in a cell when it is within dx/2 of its centre in every
     axis."""
     dx, c = 0.01, np.array([0.2, 0.2])
-    b = FluidBuilder(2, dx, FLUID)
-    b.add_fluid(Box((0.0, 0.0), (0.1, 0.1)))
-    b.add_wall("cylinder", Disk(tuple(c), 0.05))
-    model = b.build(FluidOptions(), coupled=False)
+    model = _disk_wall(dx, c)
     W = model.wall_x
     notch = np.array([0.179439, 0.159434])  # where the 2D-2 run stopped: 0.45 dx inside
     assert np.linalg.norm(notch - c) < 0.05 - 0.4 * dx
@@ -272,10 +277,32 @@ def test_a_notch_of_a_staircase_wall_is_not_a_leak():
     deep = W[np.argmin(np.linalg.norm(W - c - [0.0, -0.03], axis=1))]  # a wall particle
     pts = np.array([notch, deep, deep + [0.3 * dx, 0.0]])
     shapes = model.wall_shapes
-    assert find_leaks(pts, shapes, 0.5 * dx)[0].tolist() == [0, 1, 2]  # the shape alone
+    # the shape alone: the notch is 0.45 dx inside, short of dx/2 along the diagonal out
+    assert find_leaks(pts, shapes, 0.5 * dx)[0].tolist() == [1, 2]
     assert find_leaks(pts, shapes, 0.5 * dx, W, dx)[0].tolist() == [1, 2]
     in_cells = [np.any(np.all(np.abs(W - q) <= 0.5 * dx, axis=1)) for q in pts]
     assert in_cells == [False, True, True]
+
+
+def test_the_inner_corner_of_an_l_shaped_notch_is_not_a_leak():
+    """Where the staircase of a disk misses one cell of a 2 x 2 block, a particle at the
+    notch's inner corner touches the three cells around it (0.71 dx from their particles:
+    where the wall guard lets go) and each point dx/2 from it along an axis lands in one of
+    them; it has not passed a wall particle (the 2D-2 cylinder's wake at t = 3.80 s stopped on
+    one). A particle dx/2 past a flat wall's face is still a leak."""
+    dx, c = 0.01, np.array([0.2, 0.2])
+    model = _disk_wall(dx, c)
+    W = model.wall_x
+    corner = np.array([0.21997623, 0.16000563])  # where that run stopped
+    near = np.sort(np.linalg.norm(W - corner, axis=1))[:4]
+    assert near[:3] == pytest.approx(np.sqrt(0.5) * dx, rel=1e-2) and near[3] > 1.5 * dx
+    assert np.linalg.norm(corner - c) < 0.05 - 0.5 * dx  # past the shape's face by dx/2
+    assert find_leaks(corner[None], model.wall_shapes, 0.5 * dx)[0].size == 1  # the shape's
+    assert find_leaks(corner[None], model.wall_shapes, 0.5 * dx, W, dx)[0].size == 0
+    floor = [Box((0.0, -0.03), (0.1, 0.0))]
+    Wf = fill(floor[0], dx)
+    past = np.array([[0.05, -0.0051], [0.0451, -0.0051], [0.05, -0.0049]])
+    assert find_leaks(past, floor, 0.5 * dx, Wf, dx)[0].tolist() == [0, 1]
 
 
 def test_leak_cells_wrap_across_a_periodic_axis():
@@ -378,6 +405,14 @@ def test_bad_input_is_a_clear_error():
     with pytest.raises(InputError, match="overlap|outside the walls"):
         b.build()
     b = FluidBuilder(2, 0.01, FLUID)
+    b.add_fluid(Box((0.0, 0.0), (0.1, 0.1)))
+    b.add_wall("floor", Box((-0.03, -0.015), (0.13, 0.0)))  # 1.5 dx: a row on its face
+    with pytest.warns(
+        UserWarning, match=r"wall\[floor\].shape is 0.015 m thick.*1.5 dx.*\+0.50 dx"
+    ):
+        model = b.build()
+    assert np.max(model.wall_x[:, 1]) == pytest.approx(0.0, abs=1e-12)  # what it warns of
+    b = FluidBuilder(2, 0.01, FLUID)
     b.add_fluid(Disk((0.0, 0.0), 0.05))
     with pytest.raises(InputError, match="dt"):
         FluidSimulation(b.build(), dt=1.0, log=None)
@@ -420,6 +455,26 @@ def test_every_option_runs_a_small_dam_break(opts):
     assert np.all(np.isfinite(f["x"])) and np.all(np.isfinite(f["p"]))
     assert f["x"][:, 0].max() > 0.09  # the front has left the column (x = 0.08 m at t = 0)
     assert find_leaks(f["x"], model.wall_shapes, 0.5 * model.dx)[0].size == 0
+
+
+def test_summation_density_is_the_kernel_sum_at_the_particles_after_each_step():
+    # the state's density is what the step summed at its new positions (not the half-step
+    # value the corrector restores for the continuity equation), and its pressure the EOS's;
+    # Lennard-Jones walls are outside the sum, so the oracle is the fluid's own dense sum
+    opts = FluidOptions(density="summation", clamp_pressure=True, wall="lennard_jones")
+    model = _small_dambreak(opts)
+    sim = FluidSimulation(model, log=None)
+    sim.run(t_end=0.05)
+    st = sim.state
+    nf = st.n_fluid
+    x, m = st.x[:nf], st.mass[:nf]
+    r = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    w = np.vectorize(lambda q: kernel_w(opts.kernel_kind, q, model.h, 2))(r)
+    oracle = w @ m
+    assert np.abs(oracle / 1000.0 - 1.0).max() > 0.01  # the column has moved off its lattice
+    assert np.allclose(st.rho[:nf], oracle, rtol=1e-12)
+    f = model.fluid
+    assert np.allclose(st.p[:nf], f.pressure(np.maximum(oracle, f.rho0)), rtol=1e-12, atol=1e-9)
 
 
 def test_tait_eos_runs():

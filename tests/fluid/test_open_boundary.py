@@ -18,7 +18,7 @@ DEPTH = 5 * DX  # 2h + skin h / 2 = 4.25 dx at h = 2 dx
 
 
 def _channel(u=U, viscosity="artificial", velocity=None, shift=0.0, quiet=False, lx=LX,
-             c0=None, initial=None, pressure=None) -> FluidSimulation:  # fmt: skip
+             c0=None, initial=None, pressure=None, density="continuity") -> FluidSimulation:  # fmt: skip
     """A free-slip channel lx x 0.1 m (default 0.3 m) with an inflow (x < 0) and an outflow
     (x > lx); ``initial``/``pressure`` fields of the points, else a plug at u."""
     fl = Fluid(rho0=1000.0, c0=c0 or 20 * abs(u), nu=1e-4)
@@ -29,7 +29,8 @@ def _channel(u=U, viscosity="artificial", velocity=None, shift=0.0, quiet=False,
     t = 3 * DX
     b.add_wall("bottom", Box((-DEPTH - t, -t), (lx + DEPTH + t, 0)))
     b.add_wall("top", Box((-DEPTH - t, H), (lx + DEPTH + t, H + t)))
-    return FluidSimulation(b.build(FluidOptions(viscosity=viscosity, shift=shift)), log=None)
+    opts = FluidOptions(viscosity=viscosity, shift=shift, density=density)
+    return FluidSimulation(b.build(opts), log=None)
 
 
 def test_zones_follow_the_positions_as_a_hand_made_oracle_says():
@@ -133,6 +134,27 @@ def test_buffer_rows_keep_their_imposed_velocity_with_shifting_and_viscosity():
     st = sim.state
     buf = st.zone[: st.n_fluid] == 1
     assert np.array_equal(st.v[: st.n_fluid][buf], np.tile([U, 0.0], (buf.sum(), 1)))
+
+
+def test_summation_density_keeps_the_density_imposed_on_the_buffer_rows():
+    # the kernel sum is cut at a buffer's far end: the rates must see an outflow's rows at the
+    # density of its prescribed pressure (p = 0: rho0), not at a sum over half a kernel
+    from lagfsi.fluid.step import fluid_rates
+
+    sim = _channel(density="summation")
+    sim.run(steps=20)
+    st = sim.state
+    nf = st.n_fluid
+    out = np.flatnonzero(st.zone[:nf] == 2)
+    held = np.flatnonzero(st.zone[:nf])
+    rho_held = st.rho[held].copy()
+    assert out.size > 0 and np.array_equal(st.rho[out], np.full(out.size, 1000.0))
+    fluid_rates(sim.model, st, sim.nlist)  # what the momentum equation is evaluated with
+    assert np.array_equal(st.rho[held], rho_held)
+    assert np.abs(st.p[out]).max() == 0.0
+    # the domain's rows are summed: rho0 within the lattice's own sum in the interior
+    dom = (st.zone[:nf] == 0) & (np.abs(st.x[:nf, 1] - 0.5 * H) < 0.2 * H)
+    assert np.abs(st.rho[:nf][dom] / 1000.0 - 1.0).max() < 0.01
 
 
 def test_a_sound_pulse_leaves_through_a_non_reflecting_outflow_and_returns_from_a_prescribed_pressure():

@@ -23,6 +23,11 @@ def test_the_cylinder_case_scales_its_buffers_with_dx(dx):
     assert inflow.plane == 0.0 and outflow.plane == 2.2
     v = inflow.prescribed_velocity(np.array([[-dx, 0.205]]), 3.0)
     assert v[0, 0] == pytest.approx(1.5 * 4 * 0.205 * (0.41 - 0.205) / 0.41**2)  # peak 1.5
+    # the channel's walls start half a spacing outside its faces, at every dx
+    for name, face, out in (("bottom", 0.0, -1.0), ("top", 0.41, 1.0)):
+        w = model.wall_x[model.wall_of == model.wall_names.index(name), 1]
+        assert np.abs(w - face).min() == pytest.approx(0.5 * dx, rel=1e-9)
+        assert np.all(out * (w - face) > 0)
     # no fluid inside the cylinder's wall, and the wall is there
     cyl = model.wall_x[model.wall_of == model.wall_names.index("cylinder")]
     assert np.all(np.hypot(cyl[:, 0] - 0.2, cyl[:, 1] - 0.2) <= 0.05)

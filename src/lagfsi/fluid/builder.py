@@ -6,6 +6,7 @@ boundaries, gravity and periodicity and makes a :class:`~lagfsi.fluid.model.Flui
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 
 import numpy as np
@@ -269,6 +270,8 @@ class FluidBuilder:
         rf = np.concatenate([f[2] for f in parts])
         wx, wv, wof = [], [], []
         for k, (name, shape, vel) in enumerate(walls):
+            if isinstance(shape, Box):
+                _check_whole_layers(f"wall[{name}].shape", shape, self.dx)
             pts = fill(shape, self.dx)
             if pts.shape[1] != self.dim:
                 raise InputError(f"wall[{name}].shape", shape, f"a {self.dim}-D shape")
@@ -355,3 +358,22 @@ class FluidBuilder:
                 f"{what} particle at {x[i].tolist()} and another at {x[j].tolist()}",
                 "fluid and walls that do not overlap (closer than dx/2)",
             )
+
+
+def _check_whole_layers(field_: str, box: Box, dx: float) -> None:
+    """Warn unless the thickness of a box wall (its smallest side) is a whole number of ``dx``
+    [m]: the lattice starts at the box's lower corner (:func:`~lagfsi.core.fill`), so a wall
+    1.5 dx thick puts a row of particles on its upper face, half a spacing closer to the fluid
+    there than a wall is, which pushes the fluid off (a warning, not an error: a block whose
+    upper face touches no fluid is fine)."""
+    lo, hi = box.bounds()
+    axis = int(np.argmin(hi - lo))
+    n = (hi[axis] - lo[axis]) / dx
+    if abs(n - round(n)) > 1e-6:
+        off = (max(round(n), 1) - n) * dx  # how far the last row sits out of place [m]
+        warnings.warn(
+            f"{field_} is {hi[axis] - lo[axis]:.6g} m thick along axis {axis}, {n:.4g} dx at "
+            f"dx = {dx} m: its particles at its upper face sit {off / dx:+.2f} dx out of place, "
+            "and fluid there sees the wall moved; make it a whole number of dx thick",
+            stacklevel=3,
+        )

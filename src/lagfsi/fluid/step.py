@@ -162,9 +162,15 @@ def fluid_rates(model: FluidModel, state: FluidState, nlist: VerletList) -> None
     continuity = o.density == "continuity"
     dim, periodic = state.x.shape[1], m.periodic  # compile-time constants in the kernels
     if not continuity:
+        # an open boundary's buffer rows keep the density imposed on them (their kernel is
+        # cut at the buffer's far end, and an outflow's pressure is prescribed)
+        held = np.flatnonzero(state.zone) if m.open_boundaries else None
+        rho_held = None if held is None else state.rho[held]
         density_summation_kernel(dim, periodic)(
             nf, state.x, state.mass, off, ind, m.period, kind, m.h, m.walls_in_sph, state.rho,
         )  # fmt: skip
+        if held is not None:
+            state.rho[held] = rho_held
     eos_fill(state.rho, state.p, nf, rho0, K, gamma, p_b, eos_kind, o.clamp_pressure)
     if m.walls_in_sph and m.n_wall:
         adami_wall_state(
@@ -300,9 +306,12 @@ def predict(model: FluidModel, state: FluidState, dt: float) -> None:
 
 def correct(model: FluidModel, state: FluidState, dt: float) -> None:
     """The second half kick with the new rates, v = v_half + dt/2 a, rho = rho_half + dt/2
-    drho, the pump's mass (:func:`pump`), and the EOS pressure of the new density."""
+    drho, the pump's mass (:func:`pump`), and the EOS pressure of the new density. With
+    density by summation the density is the sum the rates pass took at the new positions
+    (drho is zero): it is kept, not reset to the half-step value."""
     nf = state.n_fluid
-    _correct(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, state.work_rho)
+    rho_half = state.work_rho if model.options.density == "continuity" else state.rho
+    _correct(nf, state.v, state.rho, state.a, state.drho, dt, state.work_v, rho_half)
     if model.mass_rate is not None:
         pump(model, state, dt)
     rho0, K, gamma, p_b, eos_kind = model.fluid.eos_params

@@ -43,8 +43,8 @@ explicit limit of 2 for the up to 2^(dim-1) contacts of a gap. The damping term 
 critical) acts on approach only.
 
 **Leaks**: a fluid particle deeper than dx/2 inside the material of the walls (past the first
-layer of wall particles: inside the walls' shapes and their particles' cells) has crossed the
-wall. :func:`find_leaks` lists them; the simulation
+layer of wall particles: inside the walls' shapes and their particles' cells, dx/2 deep along
+every axis and every diagonal) has crossed the wall. :func:`find_leaks` lists them; the simulation
 stops on the first one.
 """
 
@@ -262,8 +262,9 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0, wall_x: Array |
     """Fluid particles that have crossed into a wall: (particle indices (k,), shape index (k,)).
 
     ``x_fluid`` (n, dim) [m]; ``shapes`` the walls' geometry shapes (``contains``). A particle
-    counts when it, and the 2 dim points ``depth`` [m] away from it along each axis, all lie in
-    the walls' material: it is at least ``depth`` past a wall face. With ``depth`` = dx/2 that
+    counts when it, and the points ``depth`` [m] away from it along each axis and each diagonal
+    (:func:`_probe_steps`), all lie in the walls' material: it is at least ``depth`` past a
+    wall face. With ``depth`` = dx/2 that
     is past the first layer of wall-particle centres, where no fluid particle sits in a sound
     run (an impact may push one closer to a face than dx/2). The material is the union of the
     shapes and, if ``wall_x`` (n_wall, dim) [m] is given, also the union of the wall
@@ -280,18 +281,26 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0, wall_x: Array |
     if depth > 0.0 and idx.size:
         deep = np.ones(idx.size, bool) if wall_x is None else _in_cells(x_fluid[idx], wall_x,
                                                                          dx, period)  # fmt: skip
-        for a in range(dim):
-            for sign in (-1.0, 1.0):
-                probe = x_fluid[idx].copy()
-                probe[:, a] += sign * depth
-                in_any = np.zeros(idx.size, bool)
-                for shape in shapes:
-                    in_any |= shape.contains(probe)
-                if wall_x is not None:
-                    in_any &= _in_cells(probe, wall_x, dx, period)
-                deep &= in_any
+        for step in _probe_steps(dim, depth):
+            probe = x_fluid[idx] + step
+            in_any = np.zeros(idx.size, bool)
+            for shape in shapes:
+                in_any |= shape.contains(probe)
+            if wall_x is not None:
+                in_any &= _in_cells(probe, wall_x, dx, period)
+            deep &= in_any
         idx = idx[deep]
     return idx, hits[idx]
+
+
+def _probe_steps(dim: int, depth: float) -> Array:
+    """(2 dim + 2^dim, dim) [m]: the steps from a particle to the points :func:`find_leaks`
+    tests, ``depth`` along each axis both ways and along each diagonal. The diagonals matter
+    at a staircase's L-shaped notch: at its inner corner a particle touches three cells, and
+    each axis probe lands in one of them, but the diagonal one lands in the notch."""
+    axes = np.concatenate([np.eye(dim), -np.eye(dim)])
+    diagonals = np.array(np.meshgrid(*[[-1.0, 1.0]] * dim)).reshape(dim, -1).T / math.sqrt(dim)
+    return depth * np.concatenate([axes, diagonals])
 
 
 def _in_cells(p: Array, wall_x: Array, dx: float, period: Array | None) -> Array:

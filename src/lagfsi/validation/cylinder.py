@@ -19,6 +19,7 @@ spectrum the particle noise does not swamp, and from the lift's beside it.
 
 from __future__ import annotations
 
+import math
 import os
 import time
 
@@ -42,8 +43,9 @@ SHEDDING_H_DX = 1.5
 def cylinder_case(dx: float | None = None, u_m: float = 0.3, c0: float | None = None,
                   t_end: float | None = None, h_dx: float | None = None) -> Case:  # fmt: skip
     """cases/cylinder.toml at spacing ``dx`` [m] (its buffers a whole number of layers at
-    least 2h + skin h / 2 deep), inflow peak ``u_m`` [m/s], sound speed ``c0`` [m/s],
-    smoothing length ``h_dx`` (in dx; the fluid default if None)."""
+    least 2h + skin h / 2 deep, its walls the case file's thickness in whole layers), inflow
+    peak ``u_m`` [m/s], sound speed ``c0`` [m/s], smoothing length ``h_dx`` (in dx; the fluid
+    default if None)."""
     d = builtin_case_dict("cylinder")
     if h_dx is not None:
         d["fluid"]["h_dx"] = h_dx
@@ -61,9 +63,13 @@ def cylinder_case(dx: float | None = None, u_m: float = 0.3, c0: float | None = 
     d["outflow"][0]["upper"][0] = 2.2 + depth
     expr = d["inflow"][0]["velocity_field"][0]
     d["inflow"][0]["velocity_field"][0] = expr.replace("4*0.3*", f"4*{u_m!r}*")
-    for w in d["walls"][:2]:
+    for face, w in enumerate(d["walls"][:2]):  # bottom (its upper face at y = 0), top
         w["shape"]["lower"][0] = -depth - 3 * dx
         w["shape"]["upper"][0] = 2.2 + depth + 3 * dx
+        # the case file's thickness in whole layers of this dx, from the channel's face
+        lo, hi = w["shape"]["lower"][1], w["shape"]["upper"][1]
+        t = math.ceil((hi - lo) / dx - 1e-9) * dx
+        w["shape"]["lower"][1], w["shape"]["upper"][1] = (-t, 0.0) if face == 0 else (H, H + t)
     return Case.from_dict(d)
 
 
