@@ -44,8 +44,8 @@ critical) acts on approach only.
 
 **Leaks**: a fluid particle deeper than dx/2 inside the material of the walls (past the first
 layer of wall particles: inside the walls' shapes and their particles' cells, dx/2 deep along
-every axis and every diagonal) has crossed the wall. :func:`find_leaks` lists them; the simulation
-stops on the first one.
+every axis and every diagonal) has crossed the wall. :func:`find_leaks` lists them; the
+simulation stops on the first one.
 """
 
 from __future__ import annotations
@@ -264,9 +264,9 @@ def find_leaks(x_fluid: Array, shapes: list, depth: float = 0.0, wall_x: Array |
     ``x_fluid`` (n, dim) [m]; ``shapes`` the walls' geometry shapes (``contains``). A particle
     counts when it, and the points ``depth`` [m] away from it along each axis and each diagonal
     (:func:`_probe_steps`), all lie in the walls' material: it is at least ``depth`` past a
-    wall face. With ``depth`` = dx/2 that
-    is past the first layer of wall-particle centres, where no fluid particle sits in a sound
-    run (an impact may push one closer to a face than dx/2). The material is the union of the
+    wall face. With ``depth`` = dx/2 that is past the first layer of wall-particle centres,
+    where no fluid particle sits in a sound run (an impact may push one closer to a face than
+    dx/2). The material is the union of the
     shapes and, if ``wall_x`` (n_wall, dim) [m] is given, also the union of the wall
     particles' cells (cubes of side ``dx`` [m], minimum image along the axes where ``period``
     > 0): a curved wall on the lattice is a staircase of cells, and a particle in one of its
